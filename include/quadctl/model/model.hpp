@@ -1,0 +1,73 @@
+#pragma once
+// Model<Legs, JointsPerLeg>: an immutable floating-base legged robot.
+//
+// Tree: one floating base; each leg is a serial chain of revolute joints
+// hanging off the base, ending in a point foot.  Joint (and moving body)
+// index i = leg * JointsPerLeg + k, k = 0 nearest the base.  Body i is the
+// link moved by joint i; its frame is the joint frame (axis through origin).
+//
+// Configuration convention (the one place it is defined, see
+// configuration.hpp for integrate/difference):
+//   q = [ p_base (world, 3) | quat_base (x, y, z, w), base->world | joints ]
+//   v = [ v_base: linear velocity of the base origin, world frame (3)
+//       | w_base: angular velocity of the base, world frame (3)
+//       | joint rates ]
+//   vdot = d/dt v, so vdot[0:3] is the classical acceleration of the base
+//   origin and vdot[3:6] the angular acceleration, both in world.
+//   Generalised forces dual to v: [force on base (world) | moment about the
+//   base origin (world) | joint torques].
+// Legs are ordered as the paper's feet: FL, FR, RL, RR for a quadruped.
+#include <array>
+#include "quadctl/spatial/inertia.hpp"
+
+namespace quadctl {
+
+template <int Legs, int JointsPerLeg>
+struct Model {
+  static_assert(Legs >= 1 && JointsPerLeg >= 1, "a legged robot needs legs with joints");
+  static constexpr int kLegs = Legs;
+  static constexpr int kJointsPerLeg = JointsPerLeg;
+  static constexpr int nj = Legs * JointsPerLeg;  ///< actuated joints
+  static constexpr int nv = 6 + nj;               ///< velocity dimension
+  static constexpr int nq = 7 + nj;               ///< configuration dimension
+
+  using ConfigVector = Eigen::Matrix<double, nq, 1>;
+  using TangentVector = Eigen::Matrix<double, nv, 1>;
+  using JointVector = Eigen::Matrix<double, nj, 1>;
+  using MassMatrix = Eigen::Matrix<double, nv, nv>;
+  using Jacobian3 = Eigen::Matrix<double, 3, nv>;
+  using Jacobian6 = Eigen::Matrix<double, 6, nv>;
+
+  Inertia base_inertia;                      ///< in the base frame
+  std::array<SE3, nj> joint_placement;       ///< joint frame in parent frame at q = 0
+  std::array<Vec3, nj> joint_axis;           ///< unit axis in the joint frame
+  std::array<Inertia, nj> body_inertia;      ///< in the joint (body) frame
+  std::array<Vec3, Legs> foot_offset;        ///< foot point in the last body of the leg
+  double foot_radius = 0.0;                  ///< contact sphere radius (0: a point)
+
+  JointVector q_min = JointVector::Constant(-1e10);
+  JointVector q_max = JointVector::Constant(1e10);
+  JointVector v_max = JointVector::Constant(1e10);
+  JointVector tau_max = JointVector::Constant(1e10);
+
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+
+  static constexpr int leg(int joint) { return joint / JointsPerLeg; }
+  static constexpr int jointIndex(int leg, int k) { return leg * JointsPerLeg + k; }
+  static constexpr int footBody(int leg) { return leg * JointsPerLeg + JointsPerLeg - 1; }
+  /// Parent body of joint i: -1 is the base.
+  static constexpr int parent(int joint) { return joint % JointsPerLeg == 0 ? -1 : joint - 1; }
+  /// Velocity index of joint i.
+  static constexpr int vIndex(int joint) { return 6 + joint; }
+
+  double totalMass() const {
+    double m = base_inertia.m;
+    for (const auto& I : body_inertia) m += I.m;
+    return m;
+  }
+
+  /// Position of the first joint of each leg (the hip) in the base frame.
+  Vec3 hipPosition(int l) const { return joint_placement[jointIndex(l, 0)].p; }
+};
+
+}  // namespace quadctl

@@ -1,0 +1,33 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+# quadctl_add_test(NAME SOURCES... [LIBS libs...] [SIMBODY])
+# One doctest executable per area; each TEST_CASE becomes a CTest test.
+function(quadctl_add_test name)
+  cmake_parse_arguments(T "SIMBODY" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE quadctl::quadctl doctest::doctest ${T_LIBS})
+  target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
+  target_compile_definitions(${name} PRIVATE EIGEN_RUNTIME_NO_MALLOC
+    QUADCTL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    QUADCTL_TEST_DATA_DIR="${CMAKE_CURRENT_FUNCTION_LIST_DIR}/data")
+  if(T_SIMBODY)
+    # Debian's SimTK is built without NDEBUG and changes class layout with it.
+    target_compile_options(${name} PRIVATE -UNDEBUG)
+    target_link_libraries(${name} PRIVATE SimTKsimbody SimTKmath SimTKcommon)
+  endif()
+  if(QUADCTL_SANITIZE)
+    target_compile_options(${name} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${name} PRIVATE -fsanitize=address,undefined)
+  endif()
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:")
+endfunction()
+
+find_package(Simbody 3.7 QUIET)
+
+foreach(area spatial model dynamics io qp planner wbc control estimation headers consumer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
