@@ -1,0 +1,135 @@
+#include <doctest/doctest.h>
+#include <random>
+#include "quadctl/spatial/inertia.hpp"
+#include "test_models.hpp"
+
+using namespace quadctl;
+using quadctl_test::randomRotation;
+using quadctl_test::randomVec;
+
+TEST_CASE("skew is the cross product and unskew inverts it") {
+  std::mt19937 rng(1);
+  for (int k = 0; k < 100; ++k) {
+    const Vec3 a = randomVec(rng), b = randomVec(rng);
+    CHECK((skew(a) * b - a.cross(b)).norm() < 1e-15);
+    CHECK((unskew(skew(a)) - a).norm() < 1e-15);
+  }
+}
+
+TEST_CASE("Exp is a rotation and Exp(Log(R)) = R, including near 0 and near pi") {
+  std::mt19937 rng(2);
+  for (int k = 0; k < 2000; ++k) {
+    Vec3 w = randomVec(rng);
+    const int mode = k % 4;
+    if (mode == 0) w = w.normalized() * (M_PI - std::pow(10.0, -1.0 - 8.0 * (k % 97) / 97.0));
+    if (mode == 1) w = w.normalized() * std::pow(10.0, -12.0 + 11.0 * (k % 89) / 89.0);
+    if (mode == 2) w = w.normalized() * M_PI;
+    const Mat3 R = expSO3(w);
+    CHECK((R.transpose() * R - Mat3::Identity()).norm() < 1e-14);
+    CHECK(R.determinant() == doctest::Approx(1.0).epsilon(1e-14));
+    const Vec3 l = logSO3(R);
+    CHECK(l.norm() <= M_PI + 1e-12);
+    CHECK((expSO3(l) - R).norm() < 1e-12);
+    if (w.norm() < M_PI - 1e-6) CHECK((l - w).norm() < 1e-9);
+  }
+  CHECK(logSO3(Mat3::Identity()).norm() == 0.0);
+  // Exactly pi about x, y, z and a diagonal axis.
+  for (const Vec3& a : {Vec3::UnitX().eval(), Vec3::UnitY().eval(), Vec3::UnitZ().eval(), Vec3(1, 1, 1).normalized().eval()}) {
+    const Mat3 R = Eigen::AngleAxisd(M_PI, a).toRotationMatrix();
+    CHECK((expSO3(logSO3(R)) - R).norm() < 1e-12);
+    CHECK(logSO3(R).norm() == doctest::Approx(M_PI));
+  }
+}
+
+TEST_CASE("Exp derivative: right Jacobian against finite differences") {
+  std::mt19937 rng(3);
+  for (int k = 0; k < 50; ++k) {
+    const Vec3 w = randomVec(rng, 2.0) * (k % 5 == 0 ? 1e-6 : 1.0);
+    const Mat3 Jr = rightJacobianSO3(w);
+    const double h = 1e-6;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = Vec3::Unit(i) * h;
+      const Vec3 fd = (logSO3(expSO3(w).transpose() * expSO3(w + e)) -
+                       logSO3(expSO3(w).transpose() * expSO3(w - e))) / (2 * h);
+      CHECK((fd - Jr.col(i)).norm() < 1e-8);
+    }
+    CHECK((rightJacobianInvSO3(w) * Jr - Mat3::Identity()).norm() < 1e-10);
+  }
+}
+
+TEST_CASE("Exp time derivative: d/dt Exp(w t) = Exp(w t) [w]x") {
+  std::mt19937 rng(4);
+  const Vec3 w = randomVec(rng, 3.0);
+  const double t = 0.7, h = 1e-6;
+  const Mat3 fd = (expSO3(w * (t + h)) - expSO3(w * (t - h))) / (2 * h);
+  CHECK((fd - expSO3(w * t) * skew(w)).norm() < 1e-8);
+}
+
+TEST_CASE("quaternion <-> rotation round trip and sign convention") {
+  std::mt19937 rng(5);
+  for (int k = 0; k < 200; ++k) {
+    const Mat3 R = randomRotation(rng);
+    const Quat q = quatFromRotation(R);
+    CHECK(q.w() >= 0.0);
+    CHECK(std::abs(q.norm() - 1.0) < 1e-15);
+    CHECK((rotationFromQuat(q) - R).norm() < 1e-14);
+    const Vec3 rpy = rpyFromRotation(R);
+    CHECK((rotationFromRpy(rpy) - R).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("SE3 composition, inverse and the SE(3) exponential") {
+  std::mt19937 rng(6);
+  const SE3 A(randomRotation(rng), randomVec(rng)), B(randomRotation(rng), randomVec(rng));
+  const Vec3 x = randomVec(rng);
+  CHECK(((A * B).act(x) - A.act(B.act(x))).norm() < 1e-14);
+  CHECK((A.inverse().act(A.act(x)) - x).norm() < 1e-14);
+  CHECK((A.actInv(x) - A.inverse().act(x)).norm() < 1e-14);
+  // expSE3 against a fine Euler integration of a constant body twist.
+  const Vec3 w = randomVec(rng, 2.0), v = randomVec(rng, 1.0);
+  SE3 X;
+  const int n = 200000;
+  const double dt = 1.0 / n;
+  for (int i = 0; i < n; ++i) {
+    X.p += X.R * v * dt;
+    X.R = X.R * expSO3(w * dt);
+  }
+  const SE3 E = expSE3(w, v);
+  CHECK((E.R - X.R).norm() < 1e-9);
+  CHECK((E.p - X.p).norm() < 1e-5);  // first-order Euler error ~ dt
+  CHECK((expSE3(w * 1e-9, v).p - v).norm() < 1e-8);
+}
+
+TEST_CASE("spatial transforms are consistent with the 6x6 Plucker matrices and power") {
+  std::mt19937 rng(7);
+  const SE3 X(randomRotation(rng), randomVec(rng));
+  const Motion m(randomVec(rng), randomVec(rng));
+  const Force f(randomVec(rng), randomVec(rng));
+  CHECK((toVector(actMotion(X, m)) - motionMatrix(X) * toVector(m)).norm() < 1e-14);
+  const Motion back = actInvMotion(X, actMotion(X, m));
+  CHECK((toVector(back) - toVector(m)).norm() < 1e-14);
+  // Power is frame independent.
+  CHECK(actForce(X, f).dot(actMotion(X, m)) == doctest::Approx(f.dot(m)).epsilon(1e-13));
+  CHECK((toVector(actInvForce(X, actForce(X, f))) - toVector(f)).norm() < 1e-14);
+  // Cross products: m x* is minus the transpose of m x (Featherstone 2.34).
+  const Motion m2(randomVec(rng), randomVec(rng));
+  CHECK(crossForce(m, f).dot(m2) == doctest::Approx(-f.dot(crossMotion(m, m2))).epsilon(1e-13));
+}
+
+TEST_CASE("spatial inertia: matrix form, transform and parallel-axis sum") {
+  std::mt19937 rng(8);
+  const Inertia I(2.5, randomVec(rng, 0.1), quadctl_test::randomInertiaTensor(rng, 0.1));
+  const Motion m(randomVec(rng), randomVec(rng));
+  CHECK((toVector(I * m) - I.matrix() * toVector(m)).norm() < 1e-13);
+  const SE3 X(randomRotation(rng), randomVec(rng));
+  // Kinetic energy is frame independent.
+  const Inertia IX = actInertia(X, I);
+  const Motion mX = actMotion(X, m);
+  CHECK((IX * mX).dot(mX) == doctest::Approx((I * m).dot(m)).epsilon(1e-12));
+  // Matrix transform rule: I_A = X^-T I_B X^-1.
+  const Eigen::Matrix<double, 6, 6> Xm = motionMatrix(X);
+  CHECK((IX.matrix() - Xm.inverse().transpose() * I.matrix() * Xm.inverse()).norm() < 1e-12);
+  // Sum of inertias equals the sum of matrices.
+  const Inertia J(1.5, randomVec(rng, 0.3), quadctl_test::randomInertiaTensor(rng, 0.05));
+  CHECK(((I + J).matrix() - I.matrix() - J.matrix()).norm() < 1e-12);
+}
