@@ -1,0 +1,7 @@
+if(TARGET quadctl::urdf)
+  add_executable(print_a1 print_a1.cpp)
+  target_link_libraries(print_a1 PRIVATE quadctl::urdf)
+  target_compile_options(print_a1 PRIVATE ${QUADCTL_WARNINGS})
+else()
+  message(STATUS "quadctl: urdfdom not found, print_a1 not built")
+endif()
