@@ -182,3 +182,36 @@ TEST_CASE("rigid-body algorithms allocate nothing") {
   forwardDynamics(model, d, q, v, a);
   CHECK(scope.allocations() == 0);
 }
+
+TEST_CASE("computeAllTerms equals the separate algorithms, without allocating") {
+  using ModelT = Model<4, 3>;
+  const ModelT model = makeRandomLeggedModel<4, 3>(51);
+  std::mt19937 rng(52);
+  static Data<ModelT> d1, d2;
+  for (int k = 0; k < 20; ++k) {
+    const auto q = randomConfiguration<ModelT>(rng);
+    const auto v = randomTangent<ModelT>(rng);
+    {
+      NoHeapScope scope;
+      computeAllTerms(model, d1, q, v);
+      CHECK(scope.allocations() == 0);
+    }
+    crba(model, d2, q);
+    CHECK((d1.M - d2.M).norm() < 1e-14);
+    nonLinearEffects(model, d2, q, v);
+    CHECK((d1.h - d2.h).norm() < 1e-14);
+    forwardKinematics(model, d2, q, v);
+    computeFootJacobians(model, d2);
+    computeFootJdotV(model, d2, v);
+    comJacobian(model, d2);
+    comJdotV(model, d2, v);
+    centerOfMassVelocity(model, d2);
+    for (int l = 0; l < 4; ++l) {
+      CHECK((d1.J_foot[l] - d2.J_foot[l]).norm() < 1e-14);
+      CHECK((d1.foot_Jdotv[l] - d2.foot_Jdotv[l]).norm() < 1e-13);
+    }
+    CHECK((d1.J_com - d2.J_com).norm() < 1e-14);
+    CHECK((d1.com_Jdotv - d2.com_Jdotv).norm() < 1e-13);
+    CHECK((d1.com_vel - d2.com_vel).norm() < 1e-14);
+  }
+}

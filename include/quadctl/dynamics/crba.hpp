@@ -4,11 +4,9 @@
 
 namespace quadctl {
 
-/// Joint-space inertia matrix in data.M (full, symmetric).
+/// data.M from the placements already in data (forwardKinematics(q) done).
 template <class ModelT>
-const typename ModelT::MassMatrix& crba(const ModelT& model, Data<ModelT>& data,
-                                        const typename ModelT::ConfigVector& q) {
-  forwardKinematics(model, data, q);
+const typename ModelT::MassMatrix& crbaFromKinematics(const ModelT& model, Data<ModelT>& data) {
   Inertia Yb = model.base_inertia;
   for (int i = 0; i < ModelT::nj; ++i) data.Ycrb[i] = model.body_inertia[i];
   for (int i = ModelT::nj - 1; i >= 0; --i) {  // children have larger indices
@@ -42,6 +40,14 @@ const typename ModelT::MassMatrix& crba(const ModelT& model, Data<ModelT>& data,
   M.template block<3, 3>(3, 0) = Yb.m * C;
   M.template block<3, 3>(3, 3) = R * Yb.Ic * R.transpose() - Yb.m * C * C;
   return M;
+}
+
+/// Joint-space inertia matrix in data.M (full, symmetric).
+template <class ModelT>
+const typename ModelT::MassMatrix& crba(const ModelT& model, Data<ModelT>& data,
+                                        const typename ModelT::ConfigVector& q) {
+  forwardKinematics(model, data, q);
+  return crbaFromKinematics(model, data);
 }
 
 }  // namespace quadctl

@@ -10,7 +10,14 @@ namespace quadctl {
 template <class ModelT>
 SE3 jointTransform(const ModelT& model, int i, double qi) {
   const SE3& P = model.joint_placement[i];
-  return SE3(P.R * expSO3(model.joint_axis[i] * qi), P.p);
+  const Vec3& a = model.joint_axis[i];  // unit
+  // Rodrigues with a unit axis: R = c I + s [a]x + (1 - c) a a^T.
+  const double c = std::cos(qi), s = std::sin(qi), t = 1.0 - c;
+  Mat3 Rq;
+  Rq << c + t * a.x() * a.x(), t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
+      t * a.x() * a.y() + s * a.z(), c + t * a.y() * a.y(), t * a.y() * a.z() - s * a.x(),
+      t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), c + t * a.z() * a.z();
+  return SE3(P.R * Rq, P.p);
 }
 
 /// Placements (data.oMb, data.liMi, data.oMi) and foot positions.
