@@ -26,8 +26,17 @@ endfunction()
 
 find_package(Simbody 3.7 QUIET)
 
-foreach(area spatial model dynamics io qp planner wbc control estimation headers consumer)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+set(QUADCTL_SKIP_TEST_AREAS "" CACHE STRING "Test folders to leave out (developer use)")
+foreach(area spatial model dynamics io qp planner wbc control estimation headers fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST QUADCTL_SKIP_TEST_AREAS)
     add_subdirectory(${area})
   endif()
+endforeach()
+
+# The package is usable both ways from a downstream project.
+foreach(mode install subdirectory)
+  add_test(NAME consumer:${mode}
+    COMMAND ${CMAKE_COMMAND} -DQUADCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUADCTL_BUILD_DIR=${PROJECT_BINARY_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode} -DMODE=${mode}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endforeach()
