@@ -1,0 +1,67 @@
+// Planner tick cost: gait + body reference + footholds + swing + contact-force QP.
+//
+// A closed-loop run on the SRB simulator is recorded first (measured states
+// of 2000 ticks, after 2 s in the gait); the benchmark then replays those
+// states into a copy of the planner taken at the start of the recording, so
+// every timed call is a real tick of the steady gait and nothing but
+// MotionPlanner::update() is timed (the copy back every 2000 ticks is
+// amortised, < 1 % of the time).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "quadctl/planner/planner_all.hpp"
+
+using namespace quadctl;
+using namespace quadctl::planner;
+
+namespace {
+struct Recording {
+  PlannerParams<4> params;
+  std::unique_ptr<MotionPlanner<4>> start, planner;
+  std::vector<MeasuredState<4>> states;
+  MotionCommand cmd;
+
+  Recording(GaitType g, double v, int n = 2000) {
+    SrbSimulator<4> sim(params.force.body);
+    std::array<Vec3, 4> feet;
+    for (int i = 0; i < 4; ++i) feet[i] = Vec3(params.foothold.hip_offset[i].x(), params.foothold.hip_offset[i].y(), 0.0);
+    sim.reset(Vec3(0, 0, params.body.nominal_height), Mat3::Identity(), feet);
+    auto p = std::make_unique<MotionPlanner<4>>(params);
+    p->reset(sim.measured());
+    cmd.gait = g;
+    cmd.v_cmd = Vec3(v, 0.0, 0.0);
+    auto step = [&] {
+      const MeasuredState<4> m = sim.measured();
+      const auto& out = p->update(m, cmd);
+      sim.step(params.dt, out.stance, out.foot_pos, out.force);
+      return m;
+    };
+    for (int k = 0; k < 1000; ++k) step();
+    start = std::make_unique<MotionPlanner<4>>(*p);
+    for (int k = 0; k < n; ++k) states.push_back(step());
+    planner = std::make_unique<MotionPlanner<4>>(*start);
+  }
+};
+
+void tickBench(benchmark::State& state, GaitType g, double v) {
+  Recording rec(g, v);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& out = rec.planner->update(rec.states[k], rec.cmd);
+    benchmark::DoNotOptimize(out.force[0].data());
+    if (++k == rec.states.size()) {
+      k = 0;
+      *rec.planner = *rec.start;
+    }
+  }
+}
+}  // namespace
+
+static void BM_PlannerTick(benchmark::State& s) { tickBench(s, GaitType::Trot, 0.5); }
+static void BM_PlannerTickStand(benchmark::State& s) { tickBench(s, GaitType::Stand, 0.0); }
+static void BM_PlannerTickTrotRun(benchmark::State& s) { tickBench(s, GaitType::TrotRun, 1.2); }
+BENCHMARK(BM_PlannerTick);
+BENCHMARK(BM_PlannerTickStand);
+BENCHMARK(BM_PlannerTickTrotRun);

@@ -1,0 +1,36 @@
+#pragma once
+// Planner inputs: the measured state and the operator command.
+#include <array>
+#include <optional>
+
+#include "quadctl/planner/gait.hpp"
+#include "quadctl/spatial/so3.hpp"
+
+namespace quadctl::planner {
+
+/// State estimate the planner runs on. World frame unless noted.
+template <int Legs>
+struct MeasuredState {
+  Vec3 com_pos = Vec3::Zero();    ///< CoM position
+  Vec3 com_vel = Vec3::Zero();    ///< CoM velocity
+  Mat3 R = Mat3::Identity();      ///< base orientation, base -> world
+  Vec3 omega = Vec3::Zero();      ///< base angular velocity (world frame)
+  std::array<Vec3, Legs> foot_pos{};  ///< measured foot points (stance: moment arms; lift-off: swing start)
+
+  /// Every field finite.
+  bool valid() const {
+    if (!com_pos.allFinite() || !com_vel.allFinite() || !R.allFinite() || !omega.allFinite()) return false;
+    for (const auto& f : foot_pos)
+      if (!f.allFinite()) return false;
+    return true;
+  }
+};
+
+/// Operator / path-planner command.
+struct MotionCommand {
+  Vec3 v_cmd = Vec3::Zero();  ///< desired linear velocity, body frame (x forward, y left; z ignored)
+  Vec3 w_cmd = Vec3::Zero();  ///< desired angular velocity, body frame
+  std::optional<GaitType> gait;  ///< force this gait; empty: chosen by speed
+};
+
+}  // namespace quadctl::planner

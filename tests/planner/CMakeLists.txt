@@ -1,0 +1,9 @@
+quadctl_add_test(test_planner
+  test_swing.cpp
+  test_gait.cpp
+  test_body_reference.cpp
+  test_foothold.cpp
+  test_contact_force.cpp
+  test_closed_loop.cpp
+  test_planner_heap.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp)
