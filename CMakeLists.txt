@@ -29,7 +29,7 @@ target_include_directories(quadctl INTERFACE
 target_compile_features(quadctl INTERFACE cxx_std_17)
 target_link_libraries(quadctl INTERFACE Eigen3::Eigen)
 target_compile_definitions(quadctl INTERFACE
-  QUADCTL_MODEL_DIR="$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/models>$<INSTALL_INTERFACE:${CMAKE_INSTALL_FULL_DATADIR}/quadctl/models>")
+  QUADCTL_MODEL_DIR="$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/models>$<INSTALL_INTERFACE:$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/quadctl/models>")
 
 find_package(urdfdom QUIET)
 if(urdfdom_FOUND)

@@ -27,7 +27,12 @@ endfunction()
 find_package(Simbody 3.7 QUIET)
 
 set(QUADCTL_SKIP_TEST_AREAS "" CACHE STRING "Test folders to leave out (developer use)")
-foreach(area spatial model dynamics io qp planner wbc control estimation headers fuzz)
+foreach(area spatial model dynamics io qp planner wbc control estimation headers fuzz sim)
+  # sim: only with Simbody, urdfdom and the quadctl_sim demo (simbody_demo/, added after tests/).
+  if(area STREQUAL "sim" AND NOT (Simbody_FOUND AND TARGET quadctl::urdf AND QUADCTL_BUILD_SIMBODY_DEMO
+                                   AND EXISTS ${PROJECT_SOURCE_DIR}/simbody_demo/CMakeLists.txt))
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST QUADCTL_SKIP_TEST_AREAS)
     add_subdirectory(${area})
   endif()
