@@ -497,6 +497,34 @@ TEST_CASE("bad URDFs are rejected with a message naming the fault") {
     o.base_link = "no_such_link";
     requireThrowsWith(load(a1, o), {"no_such_link", "not found"}, "base link not found");
   }
+  // Joint graphs that are not trees (urdfdom accepts some and leaks them).
+  const std::string a1_body = a1.substr(0, a1.rfind("</robot>"));
+  requireThrowsWith(load(a1_body + fixedJoint("self", "RL_calf", "RL_calf", Vec3::Zero()) + "</robot>"),
+                    {"joint 'self'", "both parent and child"}, "self-loop joint");
+  requireThrowsWith(load(a1_body + "<link name='x'/><link name='y'/>" + fixedJoint("xy", "x", "y", Vec3::Zero()) +
+                         fixedJoint("yx", "y", "x", Vec3::Zero()) + "</robot>"),
+                    {"loop through link"}, "detached loop of joints");
+  requireThrowsWith(load(a1_body + fixedJoint("second_parent", "FR_calf", "FL_foot", Vec3::Zero()) + "</robot>"),
+                    {"FL_foot", "child of two joints", "second_parent"}, "link with two parents");
+  requireThrowsWith(load(replaceAfter(a1, "<parent link=\"base\"/>", "<parent link=\"base\"/>", "<parent link=\"FL_foot\"/>")),
+                    {"loop through link"}, "loop through the whole robot (no root)");
+  {
+    std::string deep = "<robot name='deep'>";
+    for (int i = 0; i < 200000; ++i) deep += "<a>";
+    requireThrowsWith(load(deep), {"nested deeper than"}, "200000 nested elements (TinyXML would overflow the stack)");
+    std::string ok = "<robot name='r'>";
+    for (int i = 0; i < 100; ++i) ok += "<a x='>' y=\"</\"><!-- <b> --><![CDATA[<c>]]><d/>";
+    for (int i = 0; i < 100; ++i) ok += "</a>";
+    try {
+      loadUrdfFromString<4, 3>(ok + "</robot>");
+      FAIL("a robot without links loaded");
+    } catch (const UrdfError& e) {
+      MESSAGE("100 nested elements, tricky quotes/comments/CDATA -> " << std::string(e.what()));
+      CHECK(std::string(e.what()).find("nested") == std::string::npos);  // passed the depth guard
+    }
+  }
+  requireThrowsWith(load("<robot name='x'><link name='a'></robot>"), {"not XML", "line 1"}, "malformed XML");
+  requireThrowsWith(load("<robt name='x'/>"), {"no <robot>"}, "no robot element");
   requireThrowsWith(
       load("<robot name='massless'><link name='b'/>" + revolute("j", "b", "c", Vec3::Zero(), "1 0 0") +
            "<link name='c'>" + boxInertial(1.0) + "</link></robot>"),

@@ -82,6 +82,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -138,8 +139,115 @@ inline std::mutex& parseMutex() {
   return m;
 }
 
+inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// ---- guards run before urdfdom ----------------------------------------------
+
+/// Maximum element nesting accepted.  TinyXML (urdfdom's parser) recurses
+/// once per nesting level and overflows the stack on ~100k levels; URDFs
+/// need fewer than ten.
+constexpr int kMaxXmlDepth = 128;
+
+/// An upper estimate of TinyXML's recursion depth from a lexical scan that
+/// follows its rules (comments, CDATA, <? ?> and <! > skipped, quoted
+/// attribute values, "/>" and "</" closing).  Where the scan and TinyXML
+/// could disagree (stray quotes), TinyXML stops with an error anyway.
+inline void checkXmlDepth(const std::string& xml) {
+  const size_t n = xml.size();
+  int depth = 0;
+  size_t i = 0;
+  auto skipTo = [&](const char* end, size_t from) {
+    const size_t k = xml.find(end, from);
+    return k == std::string::npos ? n : k + std::char_traits<char>::length(end);
+  };
+  while (i < n) {
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skipTo("-->", i + 4);
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skipTo("]]>", i + 9);
+    } else if (i + 1 < n && (xml[i + 1] == '?' || xml[i + 1] == '!')) {
+      i = skipTo(">", i + 2);
+    } else if (i + 1 < n && xml[i + 1] == '/') {
+      if (depth > 0) --depth;
+      i = skipTo(">", i + 2);
+    } else {
+      if (++depth > kMaxXmlDepth)
+        throw UrdfError("unreadable URDF: XML nested deeper than " + std::to_string(kMaxXmlDepth) + " levels");
+      size_t j = i + 1;
+      char quote = 0;
+      for (; j < n; ++j) {
+        const char c = xml[j];
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>' || c == '<') {
+          break;
+        }
+      }
+      if (j < n && xml[j] == '>' && xml[j - 1] == '/') --depth;
+      i = (j < n && xml[j] == '>') ? j + 1 : j;
+    }
+  }
+}
+
+/// urdfdom accepts joint graphs that are not trees (a link that is its own
+/// parent, a loop of joints, a link with two parent joints) and builds
+/// shared_ptr cycles for them, which leak.  Check the <joint> parent/child
+/// names the way urdfdom reads them (first <parent>/<child> element) first.
+inline void checkJointGraph(const std::string& xml) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error())
+    throw UrdfError(std::string("unreadable URDF (not XML): ") + doc.ErrorDesc() +
+                    (doc.ErrorRow() > 0 ? " at line " + std::to_string(doc.ErrorRow()) + ", column " +
+                                              std::to_string(doc.ErrorCol())
+                                        : std::string()));
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw UrdfError("unreadable URDF: no <robot> element");
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> (joint, parent)
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* pe = j->FirstChildElement("parent");
+    const TiXmlElement* ce = j->FirstChildElement("child");
+    const char* jn = j->Attribute("name");
+    const char* pn = pe ? pe->Attribute("link") : nullptr;
+    const char* cn = ce ? ce->Attribute("link") : nullptr;
+    if (!pn || !cn) continue;  // urdfdom reports those
+    const std::string joint = jn ? jn : "", parent = pn, child = cn;
+    if (parent == child)
+      throw UrdfError("joint " + quoted(joint) + " has link " + quoted(child) + " as both parent and child");
+    auto ins = parent_of.emplace(child, std::make_pair(joint, parent));
+    if (!ins.second)
+      throw UrdfError("link " + quoted(child) + " is the child of two joints, " +
+                      quoted(ins.first->second.first) + " and " + quoted(joint) + " (not a tree)");
+  }
+  // Every link has at most one parent: follow parents, a repeat is a loop.
+  std::map<std::string, int> state;  // 1: on the current path, 2: done
+  for (const auto& kv : parent_of) {
+    std::vector<std::string> path;
+    std::string cur = kv.first;
+    while (true) {
+      int& st = state[cur];
+      if (st == 2) break;
+      if (st == 1) throw UrdfError("joints form a loop through link " + quoted(cur) + " (not a tree)");
+      st = 1;
+      path.push_back(cur);
+      auto it = parent_of.find(cur);
+      if (it == parent_of.end()) break;
+      cur = it->second.second;
+    }
+    for (const auto& l : path) state[l] = 2;
+  }
+}
+
 /// urdf::parseURDF with urdfdom's error messages captured; throws on failure.
 inline urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
+  checkXmlDepth(xml);
+  checkJointGraph(xml);
   std::lock_guard<std::mutex> lock(parseMutex());
   CaptureHandler handler;
   struct Restore {
@@ -151,6 +259,8 @@ inline urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
     Restore restore;
     try {
       model = urdf::parseURDF(xml);
+    } catch (const std::bad_alloc&) {
+      throw;
     } catch (const std::exception& e) {
       throw UrdfError(std::string("unreadable URDF: ") + e.what());
     }
@@ -164,8 +274,6 @@ inline urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
 }
 
 // ---- numbers ------------------------------------------------------------------
-
-inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 inline bool finite(double x) { return std::isfinite(x); }
 
@@ -562,6 +670,11 @@ inline RobotInfo analyse(const urdf::ModelInterface& m, const UrdfOptions& opt, 
                     std::to_string(n_legs));
   }
   for (const auto& mv : B.moving) R.legs.push_back(followLeg(m, *mv.first, mv.second, opt, visited));
+  // Everything must hang off the base: a link outside the tree would lose its mass.
+  for (const auto& kv : m.links_)
+    if (kv.second && !visited.count(kv.second.get()))
+      throw UrdfError("link " + quoted(kv.first) + " is not connected to the base link " +
+                      quoted(base->name));
 
   // Name discovery.
   bool by_name = static_cast<int>(opt.leg_prefixes.size()) == n_legs;
@@ -649,6 +762,19 @@ UrdfModel<Legs, JointsPerLeg> build(const urdf::ModelInterface& m, const UrdfOpt
 template <int Legs, int JointsPerLeg>
 UrdfModel<Legs, JointsPerLeg> loadUrdfFromString(const std::string& xml, const UrdfOptions& opt = {}) {
   const urdf::ModelInterfaceSharedPtr m = urdf_detail::parse(xml);
+  // Belt and braces: drop urdfdom's link <-> link shared_ptrs so that no
+  // cycle can outlive the model (the joint-graph check should prevent any).
+  struct Unlink {
+    const urdf::ModelInterface& model;
+    ~Unlink() {
+      for (const auto& kv : model.links_) {
+        if (!kv.second) continue;
+        kv.second->child_links.clear();
+        kv.second->child_joints.clear();
+        kv.second->parent_joint.reset();
+      }
+    }
+  } unlink{*m};
   return urdf_detail::build<Legs, JointsPerLeg>(*m, opt);
 }
 
