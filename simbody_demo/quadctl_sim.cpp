@@ -1,0 +1,207 @@
+// quadctl_sim: the paper's Sect. 4 experiments on a simulated Unitree A1.
+//
+//   quadctl_sim --scenario {twist,turn,gaits,push,stand,all} --out DIR
+//               [--duration S] [--no-plots] [--noise] [--mu MU]
+//               [--controller {quadctl,stand,limp}] [--integrator {cpodes,rk,euler}]
+//               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
+//
+// Each scenario writes DIR/log.csv, DIR/metrics.json and (unless --no-plots)
+// PNG plots made by plot.py; with `all`, DIR/<scenario>/ for each and a
+// summary table.  Exit code: 0 every scenario passed, 1 a target was
+// missed or the robot fell, 2 usage or runtime error.
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadctl/io/urdf.hpp"
+#include "quadctl_sim/scenarios.hpp"
+#include "quadctl_sim/stand_controller.hpp"
+#if __has_include("quadctl/control/controller.hpp") && defined(QUADCTL_SIM_HAVE_CONTROLLER)
+#include "quadctl_sim/quadctl_controller.hpp"
+#define QUADCTL_SIM_WITH_CONTROLLER 1
+#endif
+
+#ifndef QUADCTL_SIM_PLOT_SCRIPT
+#define QUADCTL_SIM_PLOT_SCRIPT "plot.py"
+#endif
+
+using namespace quadctl_sim;
+using A1 = quadctl::Model<4, 3>;
+
+namespace {
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: quadctl_sim --scenario {twist,turn,gaits,push,stand,all} --out DIR [--duration S]\n"
+               "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,stand,limp}]\n"
+               "                   [--integrator {cpodes,rk,euler}] [--accuracy A] [--settle S]\n"
+               "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n");
+}
+
+bool makeDir(const std::string& d) {
+  std::string cur;
+  for (size_t i = 0; i <= d.size(); ++i) {
+    if (i == d.size() || d[i] == '/') {
+      if (!cur.empty()) mkdir(cur.c_str(), 0755);
+    }
+    if (i < d.size()) cur += d[i];
+  }
+  struct stat st;
+  return stat(d.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+std::string fmt(double x, const char* f = "%.3f") {
+  if (!std::isfinite(x)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, f, x);
+  return b;
+}
+
+std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model) {
+  if (name == "stand") return std::make_unique<StandController<A1>>(model);
+  if (name == "limp") return std::make_unique<StandController<A1>>(model, StandController<A1>::limp());
+#ifdef QUADCTL_SIM_WITH_CONTROLLER
+  if (name == "quadctl") return std::make_unique<QuadctlController<A1>>(model);
+#endif
+  return nullptr;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario, out, controller_name;
+  RunOptions opt;
+  bool plots = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenario") scenario = next();
+    else if (a == "--out") out = next();
+    else if (a == "--duration") opt.duration = std::atof(next().c_str());
+    else if (a == "--no-plots") plots = false;
+    else if (a == "--noise") opt.noise = true;
+    else if (a == "--mu") opt.sim.setFriction(std::atof(next().c_str()));
+    else if (a == "--controller") controller_name = next();
+    else if (a == "--settle") opt.settle = std::atof(next().c_str());
+    else if (a == "--log-every") opt.log_every = std::atoi(next().c_str());
+    else if (a == "--hold-qdes") opt.sim.advance_q_des = false;
+    else if (a == "--seed") opt.seed = static_cast<unsigned>(std::atoi(next().c_str()));
+    else if (a == "--accuracy") opt.sim.accuracy = std::atof(next().c_str());
+    else if (a == "--quiet") opt.verbose = false;
+    else if (a == "--integrator") {
+      const std::string n = next();
+      if (n == "cpodes") opt.sim.integrator = IntegratorType::CPodes;
+      else if (n == "rk") opt.sim.integrator = IntegratorType::RungeKuttaMerson;
+      else if (n == "euler") opt.sim.integrator = IntegratorType::SemiExplicitEuler2;
+      else {
+        usage();
+        return 2;
+      }
+    } else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      usage();
+      return 2;
+    }
+  }
+  if (scenario.empty() || out.empty()) {
+    usage();
+    return 2;
+  }
+  if (controller_name.empty()) {
+#ifdef QUADCTL_SIM_WITH_CONTROLLER
+    controller_name = "quadctl";
+#else
+    controller_name = "stand";
+#endif
+  }
+
+  std::vector<std::string> names;
+  if (scenario == "all") names = {"twist", "turn", "gaits", "push"};
+  else names = {scenario};
+
+  try {
+    const auto loaded = quadctl::loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf");
+    const A1& model = loaded.model;
+    std::vector<RunResult> results;
+    std::vector<std::string> dirs;
+    bool all_pass = true;
+    for (const auto& n : names) {
+      Scenario sc;
+      if (!scenarioByName(n, sc)) {
+        std::fprintf(stderr, "unknown scenario %s\n", n.c_str());
+        usage();
+        return 2;
+      }
+      auto ctrl = makeController(controller_name, model);
+      if (!ctrl) {
+        std::fprintf(stderr, "controller '%s' is not available in this build\n", controller_name.c_str());
+        return 2;
+      }
+      const std::string dir = names.size() > 1 ? out + "/" + n : out;
+      if (!makeDir(dir)) {
+        std::fprintf(stderr, "cannot create %s\n", dir.c_str());
+        return 2;
+      }
+      RunOptions o = opt;
+      o.out_dir = dir;
+      if (o.verbose)
+        std::printf("[%s] %s (controller: %s, %.1f s)\n", n.c_str(), sc.description.c_str(), ctrl->name().c_str(),
+                    o.duration > 0 ? std::min(o.duration, sc.duration) : sc.duration);
+      std::fflush(stdout);
+      RunResult r = runScenario(model, *ctrl, sc, o);
+      if (o.verbose) {
+        std::printf("[%s] %s in %.1f s wall (%.1fx real time)%s%s\n", n.c_str(), r.pass ? "PASS" : "FAIL",
+                    r.wall_time, r.rtf, r.fell ? ", FELL: " : "", r.fell ? r.fall_reason.c_str() : "");
+        for (const auto& f : r.failures) std::printf("    missed: %s\n", f.c_str());
+      }
+      if (plots) {
+        const std::string cmd = std::string("/usr/bin/python3 ") + QUADCTL_SIM_PLOT_SCRIPT + " --dir '" + dir + "'";
+        if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "[%s] plotting failed (%s)\n", n.c_str(), cmd.c_str());
+      }
+      all_pass = all_pass && r.pass;
+      results.push_back(r);
+      dirs.push_back(dir);
+    }
+
+    // Summary table.
+    std::printf("\n%-6s %-5s %-5s %8s %8s %8s %8s %8s %8s %6s %7s\n", "scen.", "pass", "fell", "ori_max", "v_rms",
+                "yaw_rms", "h_err", "tau_rat", "return", "qpfail", "RTF");
+    std::printf("%-6s %-5s %-5s %8s %8s %8s %8s %8s %8s %6s %7s\n", "", "", "", "rad", "m/s", "rad/s", "m", "", "m",
+                "", "x");
+    for (const auto& r : results) {
+      auto g = [&](const char* k) {
+        auto it = r.m.find(k);
+        return it == r.m.end() ? NAN : it->second;
+      };
+      std::printf("%-6s %-5s %-5s %8s %8s %8s %8s %8s %8s %6.0f %7.2f\n", r.scenario.c_str(), r.pass ? "yes" : "NO",
+                  r.fell ? "YES" : "no", fmt(g("max_orientation_error_rad")).c_str(),
+                  fmt(g("rms_forward_speed_error_mps")).c_str(), fmt(g("rms_yaw_rate_error_radps")).c_str(),
+                  fmt(g("max_height_error_m")).c_str(), fmt(g("max_torque_ratio"), "%.2f").c_str(),
+                  fmt(g("return_distance_m")).c_str(), g("qp_failures"), r.rtf);
+    }
+    std::printf("\n");
+    for (size_t i = 0; i < results.size(); ++i) {
+      std::printf("%s: %s/metrics.json, %s/log.csv", results[i].scenario.c_str(), dirs[i].c_str(), dirs[i].c_str());
+      if (plots) std::printf(", %s/*.png", dirs[i].c_str());
+      std::printf("\n");
+    }
+    return all_pass ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadctl_sim: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,142 @@
+// The Simbody harness itself (simbody_demo/include/quadctl_sim): standing
+// with the fallback controller, torque saturation, push impulse, fall
+// detection, contact sensing.  The scenario tests are CTest runs of
+// quadctl_sim (tests/sim/CMakeLists.txt).
+#include <doctest/doctest.h>
+
+#include "quadctl/dynamics/center_of_mass.hpp"
+#include "quadctl/dynamics/kinematics.hpp"
+#include "quadctl/io/urdf.hpp"
+#include "quadctl_sim/scenarios.hpp"
+#include "quadctl_sim/stand_controller.hpp"
+
+using namespace quadctl_sim;
+using A1 = quadctl::Model<4, 3>;
+
+namespace {
+
+const A1& a1() {
+  static const A1 m = quadctl::loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf").model;
+  return m;
+}
+
+A1::ConfigVector standingQ(const Simulation<A1>& sim, const StandController<A1>& c, double lift = 0.0) {
+  A1::ConfigVector q = quadctl::neutralConfiguration(a1());
+  q.tail<12>() = c.nominalJoints();
+  q[2] = sim.standingBaseHeight(q) + lift;
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("stand controller holds the A1 for 5 s; contact forces sum to m g within 2%") {
+  StandController<A1> ctrl(a1());
+  RunOptions opt;
+  opt.verbose = false;
+  const RunResult r = runScenario(a1(), ctrl, standScenario(), opt);
+  CHECK_FALSE(r.fell);
+  CHECK(r.pass);
+  CHECK(r.m.at("max_force_sum_error") < 0.02);
+  CHECK(r.m.at("base_drift_m") < 0.005);      // compliant contact creeps: tolerance, not zero
+  CHECK(r.m.at("max_foot_slip_m") < 0.005);
+  CHECK(r.m.at("max_orientation_error_rad") < 0.01);
+  MESSAGE("standing RTF " << r.rtf << "x (wall), force sum error " << r.m.at("max_force_sum_error"));
+}
+
+TEST_CASE("a limp robot falls and the fall is detected") {
+  StandController<A1> limp(a1(), StandController<A1>::limp());
+  RunOptions opt;
+  opt.verbose = false;
+  const RunResult r = runScenario(a1(), limp, standScenario(), opt);
+  CHECK(r.fell);
+  CHECK_FALSE(r.pass);
+  MESSAGE("fall: " << r.fall_reason);
+}
+
+TEST_CASE("joint torques saturate at the URDF effort limits after the PD sum") {
+  Simulation<A1> sim(a1());
+  StandController<A1> c(a1());
+  MotorCommand<12> cmd;
+  cmd.kp.setConstant(1000.0);
+  cmd.kd.setConstant(10.0);
+  cmd.q_des = c.nominalJoints();
+  cmd.q_des[1] += 1.0;   // a 1000 N m demand
+  cmd.tau_ff[4] = -80.0;  // feed-forward alone above the limit
+  sim.initialize(standingQ(sim, c), A1::TangentVector::Zero(), cmd);
+  const auto& m = sim.measure();
+  CHECK(m.tau_demanded[1] > 900.0);
+  CHECK(m.tau_demanded[4] < -79.0);
+  for (int i = 0; i < 12; ++i) CHECK(std::abs(m.tau_applied[i]) <= a1().tau_max[i] + 1e-9);
+  CHECK(m.tau_applied[1] == doctest::Approx(a1().tau_max[1]));
+  CHECK(m.tau_applied[4] == doctest::Approx(-a1().tau_max[4]));
+  sim.step();
+  const auto& m2 = sim.measure();
+  for (int i = 0; i < 12; ++i) CHECK(std::abs(m2.tau_applied[i]) <= a1().tau_max[i] + 0.05);  // + damping
+}
+
+TEST_CASE("q_des is advanced by v_des over the hold, PD evaluated continuously") {
+  SimConfig cfg;
+  cfg.joint_damping = 0.0;
+  Simulation<A1> sim(a1(), cfg);
+  StandController<A1> c(a1());
+  MotorCommand<12> cmd;
+  cmd.q_des = c.nominalJoints();
+  cmd.v_des.setConstant(1.0);
+  cmd.kp.setConstant(20.0);
+  sim.initialize(standingQ(sim, c, 1.0), A1::TangentVector::Zero(), cmd);  // in the air
+  double dem, app;
+  // At t0 + 1 ms with q = q_des(t0): the error is v_des * 1 ms (advanced) or 0 (held).
+  MotorForceImpl<12> m(sim.robot().matter, {}, a1().tau_max, 0.0, true);
+  m.setCommand(cmd, 0.0);
+  m.torque(0, cmd.q_des[0], 0.0, 0.001, dem, app);
+  CHECK(dem == doctest::Approx(20.0 * 0.001));
+  MotorForceImpl<12> h(sim.robot().matter, {}, a1().tau_max, 0.0, false);
+  h.setCommand(cmd, 0.0);
+  h.torque(0, cmd.q_des[0], 0.0, 0.001, dem, app);
+  CHECK(dem == doctest::Approx(0.0));
+}
+
+TEST_CASE("a 160 N x 50 ms push delivers 8 N s to the robot") {
+  Simulation<A1> sim(a1());
+  StandController<A1> c(a1());
+  MotorCommand<12> cmd;
+  cmd.q_des = c.nominalJoints();
+  cmd.kp.setConstant(30.0);
+  cmd.kd.setConstant(1.0);
+  sim.initialize(standingQ(sim, c, 1.0), A1::TangentVector::Zero(), cmd);  // 1 m up: no contact
+  Push p;
+  p.start = 0.01;
+  p.duration = 0.05;
+  p.magnitude = 160.0;
+  p.direction = quadctl::Vec3(0, -1, 0);
+  const std::vector<Push> pushes{p};
+  quadctl::Data<A1> d(a1());
+  const double mass = a1().totalMass();
+  for (int k = 0; k < 50; ++k) {
+    sim.setPushForce(pushForceAt(pushes, sim.time()));
+    sim.step();
+  }
+  const auto& m = sim.measure();
+  quadctl::forwardKinematics(a1(), d, m.q, m.v);
+  const quadctl::Vec3 vc = quadctl::centerOfMassVelocity(a1(), d);
+  CHECK(mass * vc.y() == doctest::Approx(-8.0).epsilon(2e-3));  // CPodes accuracy 1e-3
+  CHECK(mass * vc.x() == doctest::Approx(0.0).scale(1.0).epsilon(1e-6));
+  CHECK(vc.z() == doctest::Approx(-9.81 * 0.1).epsilon(1e-4));  // free fall meanwhile
+  for (int l = 0; l < 4; ++l) CHECK_FALSE(m.contact[l]);
+}
+
+TEST_CASE("measured contact forces: feet only, on the ground, weight carried") {
+  Simulation<A1> sim(a1());
+  StandController<A1> c(a1());
+  sim.initialize(standingQ(sim, c), A1::TangentVector::Zero(), MotorCommand<12>());
+  const auto& m = sim.measure();
+  double fz = 0;
+  for (int l = 0; l < 4; ++l) {
+    CHECK(m.contact[l]);
+    CHECK(m.foot_force[l].z() > 0.0);
+    CHECK(m.contact_point[l].z() == doctest::Approx(0.0).scale(1.0).epsilon(2e-3));
+    fz += m.foot_force[l].z();
+  }
+  CHECK(fz > 0.0);
+  CHECK_FALSE(sim.checkFall().fell);
+}
