@@ -51,6 +51,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const auto loaded = quadctl::loadUrdfFromString<4, 3>(xml);
     checkModel(loaded.model);
+    // Accepted: also exercise discovery by topology and an explicit base.
+    quadctl::UrdfOptions opt;
+    opt.leg_prefixes.clear();
+    checkModel(quadctl::loadUrdfFromString<4, 3>(xml, opt).model);
+    opt.base_link = loaded.base_link;
+    checkModel(quadctl::loadUrdfFromString<4, 3>(xml, opt).model);
   } catch (const quadctl::UrdfError&) {
     // rejected: fine
   }

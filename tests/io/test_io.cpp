@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <thread>
 
 #include "quadctl/io/urdf.hpp"
 
@@ -589,4 +590,25 @@ TEST_CASE("a fixed chain before the foot and a non-normalised axis") {
     CHECK((a.model.joint_axis[3 * l + 2] - Vec3::UnitY()).norm() < 1e-15);
     CHECK(a.model.body_inertia[3 * l + 2].m == doctest::Approx(0.25));
   }
+}
+
+TEST_CASE("concurrent loads are safe") {
+  const std::string xml = readFile(kProjectA1);
+  const A1 ref = loadUrdfFromString<4, 3>(xml);
+  std::vector<std::thread> threads;
+  std::array<int, 4> ok{};
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 5; ++k) {
+        const A1 a = loadUrdfFromString<4, 3>(xml);
+        if (a.model.totalMass() == ref.model.totalMass() && a.joint_names == ref.joint_names) ++ok[static_cast<size_t>(t)];
+        try {
+          loadUrdfFromString<4, 3>("<robot name='x'><link name='a'/></robot>");
+        } catch (const UrdfError&) {
+        }
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int n : ok) CHECK(n == 5);
 }

@@ -52,6 +52,12 @@
 //   is used as the foot point.  All feet must then agree on the radius.
 //
 // Validation (every failure throws UrdfError naming the link/joint):
+//   Before urdfdom sees the text: XML nested deeper than 128 levels (TinyXML
+//   recurses per level and overflows the stack on ~1e5 levels), XML that
+//   TinyXML cannot parse (message with line/column), no <robot>, and joint
+//   graphs that are not trees (a joint whose parent is its child, a link
+//   with two parent joints, a loop of joints): urdfdom accepts some of those
+//   and builds shared_ptr cycles that leak.  Then:
 //   missing file, unreadable XML, any error reported by urdfdom (urdfdom
 //   keeps going after some, e.g. "mass value='nan'" silently becomes 0, so
 //   every error it logs is fatal here), prismatic/floating/planar joints,
@@ -63,7 +69,8 @@
 //   body (or base) whose merged inertia is not positive definite,
 //   non-finite numbers, lengths/masses/inertias above 1e9 in magnitude (so
 //   that nothing overflows in the dynamics), an axis shorter than 1e-12,
-//   lower > upper, effort or velocity limit <= 0.
+//   lower > upper, effort or velocity limit <= 0, a link not connected to
+//   the base.
 //
 // Thread-safety: urdfdom reports errors through console_bridge's global
 // output handler; loading swaps it for a capturing one under a mutex, so
