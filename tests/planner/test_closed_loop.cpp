@@ -1,13 +1,15 @@
-// Closed loop on the single-rigid-body simulator: planner forces drive the
-// SRB, feet land where planned.
+// Closed loop on the single-rigid-body simulator (rig.hpp: the simulated body
+// differs from the planner's model and force tracking lags), feet land where
+// planned.
 //
-// Speed tracking is measured on the moving average of the CoM velocity over
-// one gait period (the stride-to-stride speed; within a stride a trotting
-// body sways by design), sampled every tick after the settling time, against
-// the commanded speed. Height error is the instantaneous |z - z_nominal|.
+// How errors are measured, after a settling time:
+//  * height: the instantaneous |z_CoM - z_nominal|, every tick;
+//  * speed: the CoM velocity averaged over the last gait period (the
+//    stride-to-stride speed; a trotting body sways within a stride by
+//    design), every tick, against the command (horizontal norm of the error);
+//  * tilt: the angle between the body z axis and the vertical.
 #include <doctest/doctest.h>
 
-#include <cstdio>
 #include <deque>
 
 #include "rig.hpp"
@@ -16,10 +18,9 @@ using namespace quadctl_test;
 
 namespace {
 struct Stats {
-  double max_dz = 0.0, max_dv = 0.0, max_tilt = 0.0, max_dvy = 0.0;
+  double max_dz = 0.0, max_dv = 0.0, max_tilt = 0.0;
 };
 
-// Runs `seconds`; after `settle` s records height and period-averaged speed errors.
 Stats run(PlannerRig& rig, double seconds, double settle, const Vec3& v_world_cmd) {
   const double dt = rig.params.dt;
   Stats s;
@@ -27,7 +28,7 @@ Stats run(PlannerRig& rig, double seconds, double settle, const Vec3& v_world_cm
   Vec3 sum = Vec3::Zero();
   const int n = static_cast<int>(seconds / dt);
   for (int k = 0; k < n; ++k) {
-    const PlannerOutput<4>& out = rig.tick();
+    rig.tick();
     const double period = rig.planner.gaitScheduler().activeGait().period;
     const int w = std::max(1, static_cast<int>(std::lround(period / dt)));
     window.push_back(rig.sim.velocity());
@@ -36,17 +37,11 @@ Stats run(PlannerRig& rig, double seconds, double settle, const Vec3& v_world_cm
       sum -= window.front();
       window.pop_front();
     }
-    const double t = (k + 1) * dt;
     REQUIRE(rig.sim.position().allFinite());
-    if (t < settle) continue;
-    (void)out;
+    if ((k + 1) * dt < settle) continue;
     s.max_dz = std::max(s.max_dz, std::abs(rig.sim.position().z() - rig.height()));
     s.max_tilt = std::max(s.max_tilt, std::acos(std::min(1.0, rig.sim.rotation()(2, 2))));
-    if (static_cast<int>(window.size()) == w) {
-      const Vec3 avg = sum / w;
-      s.max_dv = std::max(s.max_dv, (avg - v_world_cmd).head<2>().norm());
-      s.max_dvy = std::max(s.max_dvy, std::abs(avg.y() - v_world_cmd.y()));
-    }
+    if (static_cast<int>(window.size()) == w) s.max_dv = std::max(s.max_dv, (sum / w - v_world_cmd).head<2>().norm());
   }
   return s;
 }
@@ -54,7 +49,7 @@ Stats run(PlannerRig& rig, double seconds, double settle, const Vec3& v_world_cm
 
 TEST_CASE("closed loop: standing recovers from a 0.3 m/s lateral kick") {
   PlannerRig rig;
-  run(rig, 0.5, 0.0, Vec3::Zero());
+  run(rig, 1.0, 0.0, Vec3::Zero());
   CHECK(rig.planner.output().gait == GaitType::Stand);
   const Vec3 p0 = rig.sim.position();
   rig.sim.kick(Vec3(0.0, 0.3, 0.0));
@@ -65,11 +60,11 @@ TEST_CASE("closed loop: standing recovers from a 0.3 m/s lateral kick") {
     max_dz = std::max(max_dz, std::abs(rig.sim.position().z() - rig.height()));
     max_dy = std::max(max_dy, std::abs(rig.sim.position().y() - p0.y()));
   }
-  MESSAGE("stand kick: max |dz| " << max_dz << " m, max lateral excursion " << max_dy << " m, final |v| "
-                                  << rig.sim.velocity().norm() << " m/s, final offset "
-                                  << (rig.sim.position() - p0).norm() << " m");
+  MESSAGE("stand kick: max |dz| " << max_dz << " m, max lateral excursion " << max_dy << " m, after 3 s |v| "
+                                  << rig.sim.velocity().norm() << " m/s, offset "
+                                  << (rig.sim.position() - p0).head<2>().norm() << " m");
   CHECK(max_dz < 0.02);
-  CHECK(max_dy < 0.10);
+  CHECK(max_dy < 0.05);
   CHECK(rig.sim.velocity().norm() < 0.01);
   CHECK((rig.sim.position() - p0).head<2>().norm() < 0.01);
   for (int i = 0; i < 4; ++i) CHECK((rig.sim.feet()[i] - rig.planner.output().foot_pos[i]).norm() < 1e-12);
@@ -80,28 +75,51 @@ TEST_CASE("closed loop: trotting in place holds height and zero speed") {
   rig.cmd.gait = GaitType::Trot;
   const Vec3 p0 = rig.sim.position();
   const Stats s = run(rig, 5.0, 1.0, Vec3::Zero());
-  MESSAGE("trot in place: max |dz| " << s.max_dz << " m, max period-avg speed error " << s.max_dv
-                                     << " m/s, max tilt " << s.max_tilt << " rad, drift "
-                                     << (rig.sim.position() - p0).head<2>().norm() << " m");
+  const double drift = (rig.sim.position() - p0).head<2>().norm();
+  MESSAGE("trot in place (after 1 s): max |dz| " << s.max_dz << " m, max period-avg speed error " << s.max_dv
+                                                 << " m/s, max tilt " << s.max_tilt << " rad, drift " << drift << " m");
   CHECK(rig.planner.output().gait == GaitType::Trot);
   CHECK(s.max_dz < 0.02);
   CHECK(s.max_dv < 0.05);
-  CHECK((rig.sim.position() - p0).head<2>().norm() < 0.05);
+  CHECK(s.max_tilt < 0.05);
+  CHECK(drift < 0.03);
 }
 
 TEST_CASE("closed loop: walking forward at 0.5 m/s (auto gait) tracks speed and height") {
   PlannerRig rig;
   rig.cmd.v_cmd = Vec3(0.5, 0.0, 0.0);
   const Stats s = run(rig, 7.0, 3.0, Vec3(0.5, 0.0, 0.0));
-  MESSAGE("walk 0.5 m/s: max |dz| " << s.max_dz << " m, max period-avg speed error " << s.max_dv
-                                    << " m/s (lateral " << s.max_dvy << "), max tilt " << s.max_tilt << " rad");
+  MESSAGE("walk 0.5 m/s (after 3 s): max |dz| " << s.max_dz << " m, max period-avg speed error " << s.max_dv
+                                                << " m/s, max tilt " << s.max_tilt << " rad");
   CHECK(rig.planner.output().gait == GaitType::Trot);
   CHECK(s.max_dz < 0.02);
   CHECK(s.max_dv < 0.05);
-  CHECK(rig.sim.position().x() > 2.5);
+  CHECK(s.max_tilt < 0.05);
+  CHECK(rig.sim.position().x() == doctest::Approx(rig.planner.output().com_pos.x()).epsilon(0.01));
 }
 
-TEST_CASE("closed loop: multi-gait speed profile up to trot-run and back, and a turn") {
+TEST_CASE("closed loop: a lateral kick while trotting in place, side-step and return (Sect. 4.4)") {
+  PlannerRig rig;
+  rig.cmd.gait = GaitType::Trot;
+  run(rig, 1.0, 0.0, Vec3::Zero());
+  const Vec3 p0 = rig.sim.position();
+  rig.sim.kick(Vec3(0.0, 0.6, 0.0));
+  double max_dy = 0.0, max_dz = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    rig.tick();
+    max_dy = std::max(max_dy, std::abs(rig.sim.position().y() - p0.y()));
+    max_dz = std::max(max_dz, std::abs(rig.sim.position().z() - rig.height()));
+  }
+  const double back = (rig.sim.position() - p0).head<2>().norm();
+  MESSAGE("trot kick 0.6 m/s: max excursion " << max_dy << " m, max |dz| " << max_dz << " m, offset after 4 s "
+                                              << back << " m");
+  CHECK(max_dy > 0.02);  // it was pushed ...
+  CHECK(back < 0.02);    // ... and walked back
+  CHECK(max_dz < 0.02);
+  CHECK_FALSE(rig.planner.output().status.reference_reanchored);
+}
+
+TEST_CASE("closed loop: multi-gait speed profile up to trot-run and back, with a turn (Sect. 4.3)") {
   PlannerRig rig;
   const double dt = rig.params.dt;
   std::array<int, kGaitCount> seen{};
@@ -118,9 +136,21 @@ TEST_CASE("closed loop: multi-gait speed profile up to trot-run and back, and a 
     max_dz = std::max(max_dz, std::abs(rig.sim.position().z() - rig.height()));
     max_tilt = std::max(max_tilt, std::acos(std::min(1.0, rig.sim.rotation()(2, 2))));
   }
-  MESSAGE("multi-gait: max |dz| " << max_dz << " m, max tilt " << max_tilt << " rad");
+  MESSAGE("multi-gait 0 -> 1.2 -> 0 m/s: max |dz| " << max_dz << " m, max tilt " << max_tilt << " rad");
   for (int g = 0; g < kGaitCount; ++g) CHECK(seen[g] > 0);
-  CHECK(max_dz < 0.05);
-  CHECK(max_tilt < 0.2);
+  CHECK(max_dz < 0.05);  // trot-run has flight phases: looser than the 2 cm of walking
+  CHECK(max_tilt < 0.1);
   CHECK(rig.planner.output().gait == GaitType::Stand);
+}
+
+TEST_CASE("closed loop: Table 2 gains tilt badly on the same rig, the tuned defaults do not") {
+  PlannerParams<4> p;
+  p.force.gains = PdGains::table2();
+  PlannerRig paper(p), tuned;
+  paper.cmd.v_cmd = tuned.cmd.v_cmd = Vec3(0.5, 0.0, 0.0);
+  const Stats a = run(paper, 6.0, 3.0, Vec3(0.5, 0.0, 0.0));
+  const Stats b = run(tuned, 6.0, 3.0, Vec3(0.5, 0.0, 0.0));
+  MESSAGE("walk 0.5 m/s max tilt: Table 2 " << a.max_tilt << " rad, tuned " << b.max_tilt << " rad");
+  CHECK(a.max_tilt > 0.2);  // roll/pitch Kd = 0.05: nearly undamped against the force lag
+  CHECK(b.max_tilt < 0.05);
 }

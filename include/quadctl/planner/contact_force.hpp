@@ -122,9 +122,11 @@ class ContactForcePlanner {
  public:
   static constexpr int kN = 3 * Legs;
   static constexpr int kMIn = 5 * Legs;
-  using QpSolver = qp::Solver<kN, 0, kMIn>;
-  using Problem = qp::Problem<kN, 0, kMIn>;
-  using QpResult = qp::Result<kN, 0, kMIn>;
+  // No equality rows (resized to 0), but MEqMax = 2: a 0 bound trips an Eigen
+  // assert (zero-size storage) and 1 is rejected for column-major 1 x N storage.
+  using QpSolver = qp::Solver<kN, 2, kMIn>;
+  using Problem = qp::Problem<kN, 2, kMIn>;
+  using QpResult = qp::Result<kN, 2, kMIn>;
   using Result = ContactForceResult<Legs>;
 
   explicit ContactForcePlanner(const ContactForceParams& p = ContactForceParams()) : p_(p) {}

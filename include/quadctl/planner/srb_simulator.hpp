@@ -9,8 +9,12 @@
 // follows the planner's reference exactly and carries no force. Stance
 // forces are applied as given (zero-order hold over the tick) except that a
 // foot cannot pull (f_z < 0 -> no force), so the test sees what the planner
-// asked for, not a friction model.
+// asked for, not a friction model. Optional imperfections stand in for the
+// whole-body controller's force tracking: a first-order lag (a foot lands
+// carrying no force) and a per-leg gain error; the body's true mass and
+// inertia may also differ from the planner's.
 #include <array>
+#include <cmath>
 
 #include "quadctl/planner/contact_force.hpp"
 #include "quadctl/planner/state.hpp"
@@ -18,11 +22,20 @@
 namespace quadctl::planner {
 
 template <int Legs>
+struct SrbImperfections {
+  double force_time_constant = 0.0;  ///< s, lag of applied behind commanded force (0: none)
+  std::array<double, Legs> force_gain;  ///< applied = gain * commanded (per leg)
+  SrbImperfections() { force_gain.fill(1.0); }
+};
+
+template <int Legs>
 class SrbSimulator {
  public:
   explicit SrbSimulator(const SrbInertia& body = SrbInertia::table1(), const Vec3& gravity = Vec3(0.0, 0.0, -9.81),
                         int substeps = 4)
       : body_(body), g_(gravity), substeps_(substeps < 1 ? 1 : substeps) {}
+
+  void setImperfections(const SrbImperfections<Legs>& imp) { imp_ = imp; }
 
   /// Body at rest at (p, R), all feet in stance at `feet`.
   void reset(const Vec3& p, const Mat3& R, const std::array<Vec3, Legs>& feet) {
@@ -32,6 +45,7 @@ class SrbSimulator {
     wB_.setZero();
     feet_ = feet;
     stance_.fill(true);
+    for (auto& f : applied_) f.setZero();
     t_ = 0.0;
   }
 
@@ -44,12 +58,15 @@ class SrbSimulator {
     }
     const Mat3 Iinv = body_.inertia.inverse();
     const double h = dt / substeps_;
+    const double a = imp_.force_time_constant > 0.0 ? 1.0 - std::exp(-h / imp_.force_time_constant) : 1.0;
     for (int k = 0; k < substeps_; ++k) {
       Vec3 F = ext_force_, tau = Vec3::Zero();
       for (int i = 0; i < Legs; ++i) {
-        if (!stance_[i] || !(force[i].z() >= 0.0)) continue;
-        F += force[i];
-        tau += (feet_[i] - p_).cross(force[i]);
+        const Vec3 target = stance_[i] ? Vec3(imp_.force_gain[i] * force[i]) : Vec3::Zero();
+        applied_[i] += a * (target - applied_[i]);
+        if (!stance_[i] || !(applied_[i].z() >= 0.0)) continue;
+        F += applied_[i];
+        tau += (feet_[i] - p_).cross(applied_[i]);
       }
       v_ += (F / body_.mass + g_) * h;
       p_ += v_ * h;
@@ -94,6 +111,8 @@ class SrbSimulator {
   Mat3 R_ = Mat3::Identity();
   std::array<Vec3, Legs> feet_{};
   std::array<bool, Legs> stance_{};
+  std::array<Vec3, Legs> applied_{};
+  SrbImperfections<Legs> imp_;
   double t_ = 0.0;
 };
 
