@@ -5,13 +5,7 @@
 
 #include "quadctl/io/urdf.hpp"
 
-#if __has_include("quadctl/quadctl.hpp")
 #include "quadctl/quadctl.hpp"
-#define PRINT_A1_DYNAMICS 1
-#elif __has_include("quadctl/dynamics/dynamics.hpp")
-#include "quadctl/dynamics/dynamics.hpp"
-#define PRINT_A1_DYNAMICS 1
-#endif
 
 int main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1] : std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf";
@@ -45,21 +39,22 @@ int main(int argc, char** argv) {
                 a.foot_names[static_cast<size_t>(l)].c_str(), f.x(), f.y(), f.z(),
                 a.joint_names[static_cast<size_t>(ModelT::footBody(l))].c_str());
   }
-#ifdef PRINT_A1_DYNAMICS
-  // Standing: thigh 0.8 rad, calf -1.5 rad, base 0.3 m up.
+  // Standing: thigh 0.8 rad, calf -1.5 rad, base raised until the foot
+  // spheres touch the ground z = 0.
   using namespace quadctl;
   Data<ModelT> data;
   ModelT::ConfigVector q = neutralConfiguration(m);
-  q[2] = 0.3;
   for (int l = 0; l < 4; ++l) {
     q[7 + ModelT::jointIndex(l, 1)] = 0.8;
     q[7 + ModelT::jointIndex(l, 2)] = -1.5;
   }
+  forwardKinematics(m, data, q);
+  q[2] = m.foot_radius - data.foot_pos[0].z();
   crba(m, data, q);
   forwardKinematics(m, data, q);
   computeFootJacobians(m, data);
-  std::printf("\nstanding q (joints): thigh 0.8, calf -1.5, base z 0.3\n\nmass matrix M(q) (%dx%d):\n",
-              ModelT::nv, ModelT::nv);
+  std::printf("\nstanding q: thigh 0.8 rad, calf -1.5 rad, base z %.4f m\n\nmass matrix M(q) (%dx%d):\n",
+              q[2], ModelT::nv, ModelT::nv);
   for (int r = 0; r < ModelT::nv; ++r) {
     for (int c = 0; c < ModelT::nv; ++c) std::printf("%8.4f", data.M(r, c));
     std::printf("\n");
@@ -73,8 +68,5 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
   }
-#else
-  std::printf("\n(dynamics headers not available: mass matrix and Jacobians not printed)\n");
-#endif
   return 0;
 }

@@ -11,13 +11,7 @@
 
 #include "quadctl/io/urdf.hpp"
 
-#if __has_include("quadctl/quadctl.hpp")
 #include "quadctl/quadctl.hpp"
-#define QUADCTL_IO_TEST_DYNAMICS 1
-#elif __has_include("quadctl/dynamics/dynamics.hpp")
-#include "quadctl/dynamics/dynamics.hpp"
-#define QUADCTL_IO_TEST_DYNAMICS 1
-#endif
 
 using namespace quadctl;
 
@@ -298,7 +292,6 @@ TEST_CASE("project and Unitree A1 files give identical models and dynamics") {
   CHECK(b.model.totalMass() == doctest::Approx(sumOfLinkMasses(kSharedA1)).epsilon(1e-14));
   checkSameModel(a, b, 1e-12);
 
-#ifdef QUADCTL_IO_TEST_DYNAMICS
   using ModelT = Model<4, 3>;
   Data<ModelT> da, db;
   ModelT::ConfigVector q = neutralConfiguration(a.model);
@@ -324,9 +317,6 @@ TEST_CASE("project and Unitree A1 files give identical models and dynamics") {
   for (int l = 0; l < 4; ++l) CHECK((da.foot_pos[l] - db.foot_pos[l]).norm() <= 1e-9);
   // The mass matrix sees the whole robot: its base block is the total mass.
   CHECK(da.M(0, 0) == doctest::Approx(13.741));
-#else
-  MESSAGE("quadctl dynamics headers not available: dynamics comparison not compiled");
-#endif
 }
 
 TEST_CASE("leg discovery by topology matches discovery by name") {
