@@ -2,7 +2,7 @@
 //
 //   quadctl_sim --scenario {twist,turn,gaits,push,stand,all} --out DIR
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
-//               [--controller {quadctl,stand,limp}] [--integrator {cpodes,rk,euler}]
+//               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
 //
 // Each scenario writes DIR/log.csv, DIR/metrics.json and (unless --no-plots)
@@ -20,6 +20,7 @@
 
 #include "quadctl/io/urdf.hpp"
 #include "quadctl_sim/scenarios.hpp"
+#include "quadctl_sim/planner_jt_controller.hpp"
 #include "quadctl_sim/stand_controller.hpp"
 #if __has_include("quadctl/control/controller.hpp") && defined(QUADCTL_SIM_HAVE_CONTROLLER)
 #include "quadctl_sim/quadctl_controller.hpp"
@@ -38,9 +39,10 @@ namespace {
 void usage() {
   std::fprintf(stderr,
                "usage: quadctl_sim --scenario {twist,turn,gaits,push,stand,all} --out DIR [--duration S]\n"
-               "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,stand,limp}]\n"
-               "                   [--integrator {cpodes,rk,euler}] [--accuracy A] [--settle S]\n"
-               "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n");
+               "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,planner-jt,stand,limp}]\n"
+               "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
+               "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
+               "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n");
 }
 
 bool makeDir(const std::string& d) {
@@ -64,6 +66,7 @@ std::string fmt(double x, const char* f = "%.3f") {
 
 std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model) {
   if (name == "stand") return std::make_unique<StandController<A1>>(model);
+  if (name == "planner-jt") return std::make_unique<PlannerJtController<A1>>(model);
   if (name == "limp") return std::make_unique<StandController<A1>>(model, StandController<A1>::limp());
 #ifdef QUADCTL_SIM_WITH_CONTROLLER
   if (name == "quadctl") return std::make_unique<QuadctlController<A1>>(model);
@@ -97,13 +100,22 @@ int main(int argc, char** argv) {
     else if (a == "--log-every") opt.log_every = std::atoi(next().c_str());
     else if (a == "--hold-qdes") opt.sim.advance_q_des = false;
     else if (a == "--seed") opt.seed = static_cast<unsigned>(std::atoi(next().c_str()));
+    else if (a == "--fixed-step") opt.sim.fixed_step = std::atof(next().c_str());
     else if (a == "--accuracy") opt.sim.accuracy = std::atof(next().c_str());
     else if (a == "--quiet") opt.verbose = false;
+    else if (a == "--stiffness") opt.sim.contact.stiffness = std::atof(next().c_str());
+    else if (a == "--dissipation") opt.sim.contact.dissipation = std::atof(next().c_str());
+    else if (a == "--vt") opt.sim.contact.transition_velocity = std::atof(next().c_str());
     else if (a == "--integrator") {
       const std::string n = next();
       if (n == "cpodes") opt.sim.integrator = IntegratorType::CPodes;
+      else if (n == "cpodes-functional") opt.sim.integrator = IntegratorType::CPodesFunctional;
+      else if (n == "cpodes-adams") opt.sim.integrator = IntegratorType::CPodesAdams;
       else if (n == "rk") opt.sim.integrator = IntegratorType::RungeKuttaMerson;
+      else if (n == "rk3") opt.sim.integrator = IntegratorType::RungeKutta3;
+      else if (n == "verlet") opt.sim.integrator = IntegratorType::Verlet;
       else if (n == "euler") opt.sim.integrator = IntegratorType::SemiExplicitEuler2;
+      else if (n == "euler-ec") opt.sim.integrator = IntegratorType::SemiExplicitEuler2ErrorControlled;
       else {
         usage();
         return 2;
@@ -168,6 +180,7 @@ int main(int argc, char** argv) {
                     r.wall_time, r.rtf, r.fell ? ", FELL: " : "", r.fell ? r.fall_reason.c_str() : "");
         for (const auto& f : r.failures) std::printf("    missed: %s\n", f.c_str());
       }
+      std::fflush(stdout);
       if (plots) {
         const std::string cmd = std::string("/usr/bin/python3 ") + QUADCTL_SIM_PLOT_SCRIPT + " --dir '" + dir + "'";
         if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "[%s] plotting failed (%s)\n", n.c_str(), cmd.c_str());

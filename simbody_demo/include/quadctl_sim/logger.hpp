@@ -1,6 +1,8 @@
 #pragma once
 // CSV log (one row per logged control tick) and a flat JSON metrics file.
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -31,14 +33,26 @@ class CsvLogger {
   bool isOpen() const { return file_ != nullptr; }
   double& operator[](int i) { return row_[i]; }
   void set(int i, double x) { row_[i] = x; }
+  /// One row, 7 significant digits (std::to_chars: several times faster than printf).
   void writeRow() {
     if (!file_) return;
+    buf_.resize(row_.size() * 24 + 2);
+    char* p = buf_.data();
+    char* const end = buf_.data() + buf_.size();
     for (size_t i = 0; i < row_.size(); ++i) {
+      if (i) *p++ = ',';
       const double x = row_[i];
-      if (std::isfinite(x)) std::fprintf(file_, i ? ",%.7g" : "%.7g", x);
-      else std::fprintf(file_, i ? ",nan" : "nan");
+      if (!std::isfinite(x)) {
+        std::memcpy(p, "nan", 3);
+        p += 3;
+      } else if (x == std::floor(x) && std::abs(x) < 1e9) {
+        p = std::to_chars(p, end, static_cast<long long>(x)).ptr;
+      } else {
+        p = std::to_chars(p, end, x, std::chars_format::general, 7).ptr;
+      }
     }
-    std::fputc('\n', file_);
+    *p++ = '\n';
+    std::fwrite(buf_.data(), 1, static_cast<size_t>(p - buf_.data()), file_);
   }
   void close() {
     if (file_) std::fclose(file_);
@@ -49,6 +63,7 @@ class CsvLogger {
  private:
   std::vector<std::string> names_;
   std::vector<double> row_;
+  std::vector<char> buf_;
   std::FILE* file_ = nullptr;
 };
 

@@ -245,7 +245,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
                         "ref_wx", "ref_wy", "ref_wz", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz",
                         "v_fwd", "v_lat", "wx", "wy", "wz", "com_x", "com_y", "com_z", "com_vx", "com_vy", "com_vz",
                         "ori_err", "gait", "qp_failed", "safe_mode", "push_fx", "push_fy", "push_fz", "ctrl_time",
-                        "ctrl_total_time", "fz_sum"})
+                        "ctrl_total_time", "fz_sum", "integ_steps", "integ_realizations"})
     col(n);
   static const char* legn[4] = {"FL", "FR", "RL", "RR"};
   for (int l = 0; l < L; ++l) {
@@ -477,6 +477,8 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
       S("ctrl_time", tctrl);
       S("ctrl_total_time", out.total_time);
       S("fz_sum", fz);
+      S("integ_steps", sim.integrator().getNumStepsTaken());
+      S("integ_realizations", sim.integrator().getNumRealizations());
       for (int l = 0; l < L; ++l) {
         const std::string p = L == 4 ? legn[l] : ("L" + std::to_string(l));
         int base = c[p + "_ref_x"];
@@ -627,6 +629,11 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
     j.str("integrator", toString(opt.sim.integrator));
     j.num("integrator_accuracy", opt.sim.accuracy);
     j.integer("integrator_steps", sim.integrator().getNumStepsTaken());
+    j.integer("integrator_error_test_failures", sim.integrator().getNumErrorTestFailures());
+    j.integer("integrator_realizations", sim.integrator().getNumRealizations());
+    j.num("contact_stiffness_Pa", opt.sim.contact.stiffness);
+    j.num("contact_dissipation_s_per_m", opt.sim.contact.dissipation);
+    j.num("friction_transition_velocity_mps", opt.sim.contact.transition_velocity);
     j.num("mu", opt.sim.contact.mu_static);
     j.boolean("noise", opt.noise);
     j.boolean("advance_q_des", opt.sim.advance_q_des);

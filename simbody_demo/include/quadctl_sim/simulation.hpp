@@ -48,13 +48,19 @@
 
 namespace quadctl_sim {
 
-enum class IntegratorType { CPodes, RungeKuttaMerson, SemiExplicitEuler2 };
+enum class IntegratorType { CPodes, CPodesFunctional, CPodesAdams, RungeKuttaMerson, RungeKutta3, Verlet, SemiExplicitEuler2,
+                            SemiExplicitEuler2ErrorControlled };
 
 inline const char* toString(IntegratorType t) {
   switch (t) {
     case IntegratorType::CPodes: return "cpodes";
+    case IntegratorType::CPodesFunctional: return "cpodes-functional";
+    case IntegratorType::CPodesAdams: return "cpodes-adams";
     case IntegratorType::RungeKuttaMerson: return "rk-merson";
+    case IntegratorType::RungeKutta3: return "rk3";
+    case IntegratorType::Verlet: return "verlet";
     case IntegratorType::SemiExplicitEuler2: return "semi-explicit-euler2";
+    case IntegratorType::SemiExplicitEuler2ErrorControlled: return "semi-explicit-euler2-ec";
   }
   return "?";
 }
@@ -163,8 +169,28 @@ class Simulation {
         integ_ = std::make_unique<SimTK::CPodesIntegrator>(robot_->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
         integ_->setAccuracy(cfg_.accuracy);
         break;
+      case IntegratorType::CPodesFunctional:
+        integ_ = std::make_unique<SimTK::CPodesIntegrator>(robot_->system, SimTK::CPodes::BDF, SimTK::CPodes::Functional);
+        integ_->setAccuracy(cfg_.accuracy);
+        break;
+      case IntegratorType::CPodesAdams:
+        integ_ = std::make_unique<SimTK::CPodesIntegrator>(robot_->system, SimTK::CPodes::Adams, SimTK::CPodes::Functional);
+        integ_->setAccuracy(cfg_.accuracy);
+        break;
       case IntegratorType::RungeKuttaMerson:
         integ_ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(robot_->system);
+        integ_->setAccuracy(cfg_.accuracy);
+        break;
+      case IntegratorType::RungeKutta3:
+        integ_ = std::make_unique<SimTK::RungeKutta3Integrator>(robot_->system);
+        integ_->setAccuracy(cfg_.accuracy);
+        break;
+      case IntegratorType::Verlet:
+        integ_ = std::make_unique<SimTK::VerletIntegrator>(robot_->system);
+        integ_->setAccuracy(cfg_.accuracy);
+        break;
+      case IntegratorType::SemiExplicitEuler2ErrorControlled:
+        integ_ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(robot_->system);
         integ_->setAccuracy(cfg_.accuracy);
         break;
       case IntegratorType::SemiExplicitEuler2:
