@@ -6,6 +6,11 @@
 // every timed call is a real tick of the steady gait and nothing but
 // MotionPlanner::update() is timed (the copy back every 2000 ticks is
 // amortised, < 1 % of the time).
+// GCC 12 with -O3 -march=native (AVX-512) reports a false -Wmaybe-uninitialized
+// inside Eigen's GEMV kernels as inlined into the QP solver; not a real read.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -57,7 +62,32 @@ void tickBench(benchmark::State& state, GaitType g, double v) {
     }
   }
 }
+
+// The contact-force QP alone on the recorded states (its share of the tick).
+void forceBench(benchmark::State& state, GaitType g, double v) {
+  Recording rec(g, v);
+  ContactForcePlanner<4> cf(rec.params.force);
+  std::vector<BodyReferenceState> refs;
+  std::vector<std::array<bool, 4>> stance;
+  MotionPlanner<4> p(*rec.start);
+  for (const auto& m : rec.states) {
+    const auto& out = p.update(m, rec.cmd);
+    refs.push_back(p.bodyReference().state());
+    stance.push_back(out.stance);
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& r = cf.compute(rec.states[k], refs[k], stance[k], rec.params.dt);
+    benchmark::DoNotOptimize(r.force[0].data());
+    if (++k == rec.states.size()) k = 0;
+  }
+}
 }  // namespace
+
+static void BM_ContactForceTrot(benchmark::State& s) { forceBench(s, GaitType::Trot, 0.5); }
+static void BM_ContactForceStand(benchmark::State& s) { forceBench(s, GaitType::Stand, 0.0); }
+BENCHMARK(BM_ContactForceTrot);
+BENCHMARK(BM_ContactForceStand);
 
 static void BM_PlannerTick(benchmark::State& s) { tickBench(s, GaitType::Trot, 0.5); }
 static void BM_PlannerTickStand(benchmark::State& s) { tickBench(s, GaitType::Stand, 0.0); }

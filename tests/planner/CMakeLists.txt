@@ -7,3 +7,8 @@ quadctl_add_test(test_planner
   test_closed_loop.cpp
   test_planner_heap.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp)
+# Debug + sanitizers at -O0 makes the closed-loop and 10^6-step tests take
+# minutes; -O1 keeps asserts, ASan and UBSan and runs them in seconds.
+if(QUADCTL_SANITIZE)
+  target_compile_options(test_planner PRIVATE -O1)
+endif()
