@@ -1,0 +1,5 @@
+quadctl_add_test(test_wbc_hierarchy test_hierarchy.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp)
+if(TARGET quadctl::urdf)
+  quadctl_add_test(test_wbc_physics test_wbc_physics.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp
+    LIBS quadctl::urdf)
+endif()
