@@ -45,12 +45,14 @@ struct ControllerOutput {
   std::array<double, L> phase{};
   std::array<quadctl::Vec3, L> foot_ref{};
   std::array<quadctl::Vec3, L> force_ref{};  ///< planned ground reaction on each foot, world
+  std::array<quadctl::Vec3, L> force_wbc{};  ///< the whole-body controller's contact forces (if any), world
   int gait = 0;                               ///< quadctl::planner::GaitType value
   // Diagnostics.
   std::array<double, kMaxStages> stage_time{};  ///< s, per stage (names: stageNames())
   double total_time = 0.0;                      ///< s, whole tick as measured by the controller
   bool qp_failed = false;
   bool safe_mode = false;
+  int safety_reason = 0;        ///< controller-specific code (quadctl: SafetyReason)
 };
 
 template <class ModelT>

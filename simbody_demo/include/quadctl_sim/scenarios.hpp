@@ -245,13 +245,13 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
                         "ref_wx", "ref_wy", "ref_wz", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz",
                         "v_fwd", "v_lat", "wx", "wy", "wz", "com_x", "com_y", "com_z", "com_vx", "com_vy", "com_vz",
                         "ori_err", "gait", "qp_failed", "safe_mode", "push_fx", "push_fy", "push_fz", "ctrl_time",
-                        "ctrl_total_time", "fz_sum", "integ_steps", "integ_realizations"})
+                        "ctrl_total_time", "fz_sum", "integ_steps", "integ_realizations", "safety_reason"})
     col(n);
   static const char* legn[4] = {"FL", "FR", "RL", "RR"};
   for (int l = 0; l < L; ++l) {
     const std::string p = L == 4 ? legn[l] : ("L" + std::to_string(l));
     for (const char* f : {"_ref_x", "_ref_y", "_ref_z", "_x", "_y", "_z", "_fref_x", "_fref_y", "_fref_z", "_f_x",
-                          "_f_y", "_f_z", "_stance_ref", "_contact", "_phase"})
+                          "_f_y", "_f_z", "_stance_ref", "_contact", "_phase", "_fwbc_x", "_fwbc_y", "_fwbc_z"})
       col(p + f);
   }
   for (int i = 0; i < nj; ++i) col("tau_" + std::to_string(i));
@@ -479,6 +479,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
       S("fz_sum", fz);
       S("integ_steps", sim.integrator().getNumStepsTaken());
       S("integ_realizations", sim.integrator().getNumRealizations());
+      S("safety_reason", out.safety_reason);
       for (int l = 0; l < L; ++l) {
         const std::string p = L == 4 ? legn[l] : ("L" + std::to_string(l));
         int base = c[p + "_ref_x"];
@@ -491,6 +492,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
         log.set(base + 12, out.stance_ref[l]);
         log.set(base + 13, mm.contact[l]);
         log.set(base + 14, out.phase[l]);
+        for (int a = 0; a < 3; ++a) log.set(base + 15 + a, out.force_wbc[l][a]);
       }
       for (int i = 0; i < nj; ++i) {
         log.set(c["tau_" + std::to_string(i)], mm.tau_applied[i]);

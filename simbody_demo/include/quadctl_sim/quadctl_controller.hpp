@@ -1,0 +1,98 @@
+#pragma once
+// QuadctlController: quadctl's Controller (include/quadctl/control/) behind
+// the harness interface.  State and command pass straight through (same
+// conventions); the references logged are the planner's (CoM, orientation,
+// feet, SRB forces) and the whole-body controller's contact forces.
+// The configuration is quadctl's defaults (makeControllerConfig) unless a
+// tuned one is passed; see docs/simulation.md for what was tried.
+#include <string>
+#include <vector>
+
+#include "quadctl/control/controller.hpp"
+#include "quadctl_sim/controller_interface.hpp"
+
+namespace quadctl_sim {
+
+template <class ModelT>
+class QuadctlController : public ControllerBase<ModelT> {
+ public:
+  static constexpr int L = ModelT::kLegs;
+  static constexpr int nj = ModelT::nj;
+  using Ctl = quadctl::control::Controller<ModelT>;
+  using Config = typename Ctl::Config;
+  using JV = typename ModelT::JointVector;
+
+  explicit QuadctlController(const ModelT& model, std::string label = "quadctl::control::Controller (defaults)")
+      : ctl_(model), label_(std::move(label)) {}
+  QuadctlController(const ModelT& model, const Config& cfg, std::string label)
+      : ctl_(model, cfg), label_(std::move(label)) {}
+
+  Ctl& controller() { return ctl_; }
+  std::string name() const override { return label_; }
+  JV nominalJoints() const override { return ctl_.config().q_nominal; }
+  double nominalHeight() const override { return ctl_.config().base_height; }
+  std::vector<std::string> stageNames() const override {
+    std::vector<std::string> n;
+    for (int i = 0; i < quadctl::control::kStageCount && i < kMaxStages; ++i)
+      n.push_back(quadctl::control::toString(static_cast<quadctl::control::Stage>(i)));
+    return n;
+  }
+  std::vector<std::string> gaitNames() const override {
+    std::vector<std::string> n;
+    for (int g = 0; g < quadctl::planner::kGaitCount; ++g)
+      n.push_back(quadctl::planner::gaitName(static_cast<quadctl::planner::GaitType>(g)));
+    return n;
+  }
+
+  void reset(const ControllerInput<ModelT>&) override { ctl_.reset(); }
+
+  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand& cmd) override {
+    st_.q = in.q;
+    st_.v = in.v;
+    st_.contact = in.contact;
+    st_.time = in.t;
+    cc_.lin_vel = cmd.lin;
+    cc_.ang_vel = cmd.ang;
+    cc_.gait.reset();
+    if (cmd.gait >= 0) cc_.gait = static_cast<quadctl::planner::GaitType>(cmd.gait);
+    const auto& jc = ctl_.tick(st_, cc_);
+    auto& o = out_;
+    o.cmd.q_des = jc.q_des;
+    o.cmd.v_des = jc.v_des;
+    o.cmd.tau_ff = jc.tau_ff;
+    o.cmd.kp = jc.kp;
+    o.cmd.kd = jc.kd;
+    const auto& dg = ctl_.diagnostics();
+    const auto& po = ctl_.planner().output();
+    o.has_reference = dg.planner_ran;
+    if (dg.planner_ran) {
+      o.com_ref = po.com_pos;
+      o.com_vel_ref = po.com_vel;
+      o.R_ref = po.R;
+      o.omega_ref = po.omega;
+      for (int l = 0; l < L; ++l) {
+        o.stance_ref[l] = po.stance[l];
+        o.phase[l] = po.phase[l];
+        o.foot_ref[l] = po.foot_pos[l];
+        o.force_ref[l] = po.force[l];
+      }
+      o.gait = static_cast<int>(po.gait);
+    }
+    o.force_wbc = ctl_.wholeBodyController().solution().force;
+    o.safety_reason = static_cast<int>(dg.reason);
+    o.qp_failed = dg.reason == quadctl::control::SafetyReason::WbcFailed || dg.planner.force_fallback;
+    o.safe_mode = dg.safe_mode;
+    for (int i = 0; i < quadctl::control::kStageCount && i < kMaxStages; ++i) o.stage_time[i] = 1e-6 * dg.stage_us[i];
+    o.total_time = 1e-6 * dg.stage_us[static_cast<int>(quadctl::control::Stage::Total)];
+    return o;
+  }
+
+ private:
+  Ctl ctl_;
+  std::string label_;
+  typename Ctl::State st_;
+  typename Ctl::Command cc_;
+  ControllerOutput<ModelT> out_;
+};
+
+}  // namespace quadctl_sim
