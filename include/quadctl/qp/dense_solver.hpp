@@ -103,8 +103,8 @@ class Solver {
   BoundedMatrix<NMax, NMax> J_;  // L^-T Q
   BoundedMatrix<NMax, NMax> R_;  // upper triangular, q x q used
   BoundedVector<NMax> x_, d_, z_, r_, np_, e_, w_, u_, v_, gk_, xs_, us_;
-  BoundedVector<MInMax> cx_, rowscale_, rowinv_;
-  BoundedVector<MEqMax> eqscale_;
+  BoundedVector<detail::cap(MInMax)> cx_, rowscale_, rowinv_;
+  BoundedVector<detail::cap(MEqMax)> eqscale_;
   std::array<int, NMax> act_row_{}, sv_row_{};
   std::array<signed char, NMax> act_type_{}, sv_type_{};
   std::array<signed char, MInMax> row_state_{};  // side of row in working set
@@ -549,6 +549,7 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
   // Proximal refinement: removes the bias of the regularisation.
   bool restored = false;
   if (st == Status::Optimal && eps_ > 0.0) {
+    double prev_change = 0.0;
     for (int k = 0; k < settings.refinement_steps; ++k) {
       saveState();
       saved_q_ = q_;
@@ -571,6 +572,11 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
         }
         break;
       }
+      const double xn = 1.0 + x_.template lpNorm<Eigen::Infinity>();
+      const double change = (x_ - xs_).template lpNorm<Eigen::Infinity>();
+      const double rho = k == 0 ? change / xn : (prev_change > 0.0 ? change / prev_change : 0.0);
+      prev_change = change;
+      if (change * rho <= settings.refinement_tol * xn) break;
     }
   }
   if (st == Status::Optimal && !restored) {  // multipliers from the factorisation

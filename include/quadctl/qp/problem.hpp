@@ -16,6 +16,14 @@
 
 namespace quadctl::qp {
 
+namespace detail {
+/// Storage capacity for a row bound. Eigen rejects bounded matrices with at
+/// most 0 rows (size bug) or at most 1 row (must then be RowMajor), so
+/// MEqMax / MInMax of 0 or 1 store capacity 2. The run-time sizes are still
+/// limited to the template bounds (checked by Solver::solve).
+constexpr int cap(int m) { return m > 2 ? m : 2; }
+}  // namespace detail
+
 template <int NMax, int MEqMax, int MInMax>
 struct Problem {
   static_assert(NMax >= 1 && MEqMax >= 0 && MInMax >= 0, "invalid QP bounds");
@@ -25,10 +33,10 @@ struct Problem {
 
   BoundedMatrix<NMax, NMax> H;
   BoundedVector<NMax> g;
-  BoundedMatrix<MEqMax, NMax> A;
-  BoundedVector<MEqMax> b;
-  BoundedMatrix<MInMax, NMax> C;
-  BoundedVector<MInMax> l, u;
+  BoundedMatrix<detail::cap(MEqMax), NMax> A;  // = BoundedMatrix<MEqMax, NMax> for MEqMax >= 2
+  BoundedVector<detail::cap(MEqMax)> b;
+  BoundedMatrix<detail::cap(MInMax), NMax> C;  // = BoundedMatrix<MInMax, NMax> for MInMax >= 2
+  BoundedVector<detail::cap(MInMax)> l, u;
 
   Problem() { resize(0, 0, 0); }
   Problem(int n, int meq, int min) { resize(n, meq, min); }

@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "quadctl/math/bounded.hpp"
+#include "quadctl/qp/problem.hpp"
 #include "quadctl/qp/status.hpp"
 
 namespace quadctl::qp {
@@ -20,8 +21,8 @@ namespace quadctl::qp {
 template <int NMax, int MEqMax, int MInMax>
 struct Result {
   BoundedVector<NMax> x;
-  BoundedVector<MEqMax> y;  ///< equality multipliers
-  BoundedVector<MInMax> z;  ///< inequality multipliers (sign: see above)
+  BoundedVector<detail::cap(MEqMax)> y;  ///< equality multipliers (size meq)
+  BoundedVector<detail::cap(MInMax)> z;  ///< inequality multipliers (size min; sign: see above)
   std::array<signed char, MInMax> active{};  ///< +1 upper, -1 lower, 0 inactive
   int num_active = 0;        ///< number of active inequality rows
   int iterations = 0;        ///< active-set changes (see Settings::max_iterations)

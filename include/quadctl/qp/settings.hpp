@@ -28,13 +28,17 @@ struct Settings {
   /// to Solver::setWarmStart). Falls back to a cold start if that fails.
   bool warm_start = true;
 
-  /// Proximal-point refinement passes after convergence: re-solve
-  ///   min 1/2 x'(H + eps I)x + (g - eps x_k)'x
-  /// from the current factorisation and active set (O(n^2) each when the
-  /// active set does not change). Each pass multiplies the regularisation
-  /// error in a direction of reduced curvature lambda by eps / (lambda + eps).
+  /// Maximum number of proximal-point refinement passes after convergence:
+  /// re-solve  min 1/2 x'(H + eps I)x + (g - eps x_k)'x  from the current
+  /// factorisation and active set (O(n^2) each when the active set does not
+  /// change). A pass multiplies the regularisation error in a direction of
+  /// reduced curvature lambda by rho = eps / (lambda + eps). Passes stop early
+  /// when the estimated remaining error  |dx_k| * rho_k  (rho_1 = |dx_1| /
+  /// (1 + |x|), rho_k = |dx_k| / |dx_k-1|, inf-norms) is below
+  /// refinement_tol * (1 + |x|_inf): one pass for well-conditioned problems.
   /// 0 returns the plain regularised solution.
-  int refinement_steps = 1;
+  int refinement_steps = 5;
+  double refinement_tol = 1e-13;
 
   /// A constraint normal n is treated as linearly dependent on the active set
   /// when the part of J'n outside the active range is below
