@@ -1,0 +1,122 @@
+#pragma once
+// WbcConfig: the task set, its hierarchy (Table 3 by default), gains, limits
+// and the solver mode. A plain struct: every field may be changed at run
+// time between ticks (no allocation, takes effect on the next tick).
+//
+//   cfg.mode = WbcMode::Weighted;                              // one QP
+//   cfg.task(TaskId::Posture).priority = 2;                   // move a task
+//   cfg.task(TaskId::SwingFootPosition).weight = 1.0;         // re-weight
+//   cfg.task(TaskId::ContactForceRegularisation).priority = -1; // disable
+#include <array>
+
+#include "quadctl/qp/settings.hpp"
+#include "quadctl/spatial/so3.hpp"
+
+namespace quadctl::wbc {
+
+/// The paper's tasks (Sect. 3.2), in Table 3 order.
+enum class TaskId : int {
+  DynamicConsistency = 0,      ///< eq. 35 (corrected)
+  TorqueLimits,                ///< eq. 36
+  ContactForceLimits,          ///< eq. 37 (pyramid, eq. 26)
+  ContactMotion,               ///< eqs. 38-39
+  ComPosition,                 ///< eqs. 41-43 on the CoM
+  BaseOrientation,             ///< eqs. 44-46
+  SwingFootPosition,           ///< eqs. 41-43 on the swing feet
+  ContactForceRegularisation,  ///< eq. 40
+  Posture,                     ///< eq. 47, minimum motion / nominal posture
+  Count
+};
+inline constexpr int kTaskCount = static_cast<int>(TaskId::Count);
+
+inline const char* toString(TaskId id) {
+  switch (id) {
+    case TaskId::DynamicConsistency: return "dynamic-consistency";
+    case TaskId::TorqueLimits: return "torque-limits";
+    case TaskId::ContactForceLimits: return "contact-force-limits";
+    case TaskId::ContactMotion: return "contact-motion";
+    case TaskId::ComPosition: return "com-position";
+    case TaskId::BaseOrientation: return "base-orientation";
+    case TaskId::SwingFootPosition: return "swing-foot-position";
+    case TaskId::ContactForceRegularisation: return "contact-force-regularisation";
+    case TaskId::Posture: return "posture";
+    case TaskId::Count: break;
+  }
+  return "unknown";
+}
+
+enum class WbcMode : int {
+  Hierarchical = 0,  ///< strict hierarchy, eqs. 51-58 (hierarchy.hpp)
+  Weighted,          ///< one QP, highest priority hard, the rest weighted (weighted.hpp)
+};
+
+struct TaskSetting {
+  int priority = 0;     ///< 0 highest; < 0 disables the task
+  double weight = 1.0;  ///< row scale within the priority
+};
+
+/// Gains of the motion tasks (acceleration units: 1/s^2, 1/s).
+struct WbcGains {
+  Vec3 com_kp = Vec3(60.0, 60.0, 100.0);   ///< eq. 43 (the planner's forces carry the feed-forward)
+  Vec3 com_kd = Vec3(15.0, 15.0, 20.0);
+  Vec3 ori_kp = Vec3(100.0, 100.0, 60.0);  ///< eq. 46, world frame
+  Vec3 ori_kd = Vec3(20.0, 20.0, 15.0);
+  Vec3 swing_kp = Vec3(400.0, 400.0, 400.0);  ///< eq. 43 on the swing feet (omega_n 20 rad/s)
+  Vec3 swing_kd = Vec3(40.0, 40.0, 40.0);     ///< critically damped
+  double posture_kp = 40.0;                  ///< eq. 47
+  double posture_kd = 12.0;
+};
+
+inline qp::Settings defaultQpSettings() {
+  qp::Settings s;
+  s.refinement_steps = 3;
+  return s;
+}
+
+template <int Nj>
+struct WbcConfig {
+  using JointVector = Eigen::Matrix<double, Nj, 1>;
+
+  WbcMode mode = WbcMode::Hierarchical;
+  /// Priority and weight per TaskId; default Table 3.
+  std::array<TaskSetting, kTaskCount> tasks = table3();
+  WbcGains gains;
+
+  // Limits.
+  double mu = 0.6;        ///< friction coefficient of the pyramid (eq. 26); >= the planner's
+  double f_min = 0.0;     ///< N, stance normal force lower bound (eq. 26: f_z >= 0)
+  double f_max = 250.0;   ///< N, per foot
+  double torque_limit_scale = 1.0;  ///< fraction of model.tau_max used by eq. 36
+  JointVector q_nominal = JointVector::Zero();  ///< posture target (eq. 47)
+
+  // Solvers.
+  double rank_tolerance = 1e-9;          ///< null_space.hpp
+  double feasibility_tolerance = 1e-9;   ///< hierarchy.hpp (deferred rows)
+  double multiplier_tolerance = 1e-9;    ///< hierarchy.hpp
+  bool defer_feasibility = true;         ///< hierarchy.hpp
+  double weighted_level_ratio = 100.0;   ///< weighted.hpp: weight ratio between priorities
+  double weighted_hard_slack_weight = 1e3;
+  /// QP settings of both modes: solver defaults with 3 refinement passes
+  /// (same as hierarchyQpSettings()).
+  qp::Settings qp = defaultQpSettings();
+
+  TaskSetting& task(TaskId id) { return tasks[static_cast<int>(id)]; }
+  const TaskSetting& task(TaskId id) const { return tasks[static_cast<int>(id)]; }
+
+  /// Table 3 of the paper (priority 0 highest).
+  static std::array<TaskSetting, kTaskCount> table3() {
+    std::array<TaskSetting, kTaskCount> t{};
+    t[static_cast<int>(TaskId::DynamicConsistency)] = {0, 1.0};
+    t[static_cast<int>(TaskId::TorqueLimits)] = {0, 1.0};
+    t[static_cast<int>(TaskId::ContactForceLimits)] = {0, 1.0};
+    t[static_cast<int>(TaskId::ContactMotion)] = {1, 1.0};
+    t[static_cast<int>(TaskId::ComPosition)] = {2, 1.0};
+    t[static_cast<int>(TaskId::BaseOrientation)] = {2, 0.5};
+    t[static_cast<int>(TaskId::SwingFootPosition)] = {2, 0.75};
+    t[static_cast<int>(TaskId::ContactForceRegularisation)] = {2, 0.15};
+    t[static_cast<int>(TaskId::Posture)] = {3, 0.2};
+    return t;
+  }
+};
+
+}  // namespace quadctl::wbc

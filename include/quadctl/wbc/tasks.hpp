@@ -1,0 +1,208 @@
+#pragma once
+// The paper's tasks (Sect. 3.2) as small functions filling a Task from the
+// robot state (a Data<ModelT> after the algorithms listed in
+// computeRobotTerms) and the references. All quantities are in the world
+// frame of model.hpp: v = [v_base, w_base (world), qd]; contact forces
+// lambda are the forces of the ground ON the robot at the foot points, in
+// world coordinates; z = [vdot; lambda_stance] (contact_set.hpp).
+//
+// Ground model: flat, normal = world z (the friction pyramid of eq. 26 is
+// written in world x, y, z).
+#include <algorithm>
+#include <array>
+#include <cstddef>
+
+#include "quadctl/dynamics/center_of_mass.hpp"
+#include "quadctl/dynamics/crba.hpp"
+#include "quadctl/dynamics/jacobians.hpp"
+#include "quadctl/dynamics/rnea.hpp"
+#include "quadctl/wbc/contact_set.hpp"
+#include "quadctl/wbc/task.hpp"
+
+namespace quadctl::wbc {
+
+/// Sizes of the WBC of a model: variables, task rows, totals.
+template <class ModelT>
+struct WbcDims {
+  static constexpr int kLegs = ModelT::kLegs;
+  static constexpr int nv = ModelT::nv;
+  static constexpr int nj = ModelT::nj;
+  static constexpr int kNZ = nv + 3 * kLegs;  ///< max variables (all feet in stance)
+  static constexpr int kTaskEqMax = std::max({6, 3 * kLegs, nj});
+  static constexpr int kTaskInMax = std::max(nj, 5 * kLegs);
+  static constexpr int kNumTasks = 9;  ///< TaskId::Count
+  /// All equality rows of all tasks (the weighted mode's or a single level's bound).
+  static constexpr int kLevelEqMax = 6 + 3 * kLegs + 3 + 3 + 3 * kLegs + 3 * kLegs + nj;
+  /// All inequality rows: torque limits (two-sided, one per joint) + 5 per foot.
+  static constexpr int kInTotalMax = nj + 5 * kLegs;
+  using TaskT = Task<kNZ, kTaskEqMax, kTaskInMax>;
+};
+
+/// Fills what the tasks need, computing forward kinematics twice (placements
+/// in crba, placements + velocities in nonLinearEffects) and reusing them
+/// for every Jacobian: data.M, data.h, data.J_foot, data.foot_Jdotv,
+/// data.J_com, data.com, data.com_vel, data.com_Jdotv, data.foot_pos/vel, data.oMb.
+template <class ModelT>
+void computeRobotTerms(const ModelT& model, Data<ModelT>& data, const typename ModelT::ConfigVector& q,
+                       const typename ModelT::TangentVector& v) {
+  crba(model, data, q);                   // FK(q) + M
+  nonLinearEffects(model, data, q, v);    // FK(q, v) + h
+  computeFootJacobians(model, data);
+  computeFootJdotV(model, data, v);       // bias accelerations, reused below
+  comJacobian(model, data);               // mass, com, J_com
+  data.com_vel.noalias() = data.J_com * v;
+  Vec3 ma = model.base_inertia.m * pointJdotV(data, -1, model.base_inertia.c);
+  for (int i = 0; i < ModelT::nj; ++i) ma += model.body_inertia[i].m * pointJdotV(data, i, model.body_inertia[i].c);
+  data.com_Jdotv = ma / data.mass;
+}
+
+// ---- priority-0 constraints ------------------------------------------------------
+
+/// Dynamic consistency, eq. 35 CORRECTED (NOTES): the floating-base rows of
+/// eq. 29, M_u vdot - J_cu^T lambda = -h_u:  A = [M_u, -J_cu^T], b = -h_u.
+template <class ModelT, class TaskT, int Legs>
+void dynamicConsistencyTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, TaskT& t) {
+  constexpr int nv = ModelT::nv;
+  t.resize(cs.numVariables(nv), 6, 0);
+  t.A.leftCols(nv) = d.M.template topRows<6>();
+  for (int k = 0; k < cs.count; ++k)
+    t.A.block(0, nv + 3 * k, 6, 3) = -d.J_foot[cs.legs[k]].template leftCols<6>().transpose();
+  t.b = -d.h.template head<6>();
+}
+
+/// Torque limits, eq. 36 (two-sided form): tau = M_a vdot + h_a - J_ca^T lambda
+/// (eq. 32) within [-tau_max, tau_max]:
+///   -tau_max - h_a <= [M_a, -J_ca^T] z <= tau_max - h_a.
+template <class ModelT, class TaskT, int Legs>
+void torqueLimitTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const typename ModelT::JointVector& tau_max,
+                     TaskT& t) {
+  constexpr int nv = ModelT::nv, nj = ModelT::nj;
+  t.resize(cs.numVariables(nv), 0, nj);
+  t.C.leftCols(nv) = d.M.template bottomRows<nj>();
+  for (int k = 0; k < cs.count; ++k)
+    t.C.block(0, nv + 3 * k, nj, 3) = -d.J_foot[cs.legs[k]].template rightCols<nj>().transpose();
+  t.lower = -tau_max - d.h.template tail<nj>();
+  t.upper = tau_max - d.h.template tail<nj>();
+}
+
+/// Contact force limits, eq. 37 with the pyramid of eq. 26 per stance foot:
+///   |f_x| <= mu f_z, |f_y| <= mu f_z (four one-sided rows), f_min <= f_z <= f_max.
+template <class TaskT, int Legs>
+void contactForceLimitTask(int nv, const ContactSet<Legs>& cs, double mu, double f_min, double f_max, TaskT& t) {
+  t.resize(cs.numVariables(nv), 0, 5 * cs.count);
+  for (int k = 0; k < cs.count; ++k) {
+    const int r = 5 * k, c = nv + 3 * k;
+    t.C(r + 0, c + 0) = 1.0;  // f_x - mu f_z <= 0
+    t.C(r + 0, c + 2) = -mu;
+    t.upper[r + 0] = 0.0;
+    t.C(r + 1, c + 0) = -1.0;  // -f_x - mu f_z <= 0
+    t.C(r + 1, c + 2) = -mu;
+    t.upper[r + 1] = 0.0;
+    t.C(r + 2, c + 1) = 1.0;  // f_y - mu f_z <= 0
+    t.C(r + 2, c + 2) = -mu;
+    t.upper[r + 2] = 0.0;
+    t.C(r + 3, c + 1) = -1.0;  // -f_y - mu f_z <= 0
+    t.C(r + 3, c + 2) = -mu;
+    t.upper[r + 3] = 0.0;
+    t.C(r + 4, c + 2) = 1.0;  // f_min <= f_z <= f_max
+    t.lower[r + 4] = f_min;
+    t.upper[r + 4] = f_max;
+  }
+}
+
+// ---- motion and force tasks ----------------------------------------------------
+
+/// Contact motion, eqs. 38-39: stance feet do not accelerate,
+/// J_c vdot = -Jdot_c v:  A = [J_c, 0], b = -Jdot_c v.
+template <class ModelT, class TaskT, int Legs>
+void contactMotionTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, TaskT& t) {
+  constexpr int nv = ModelT::nv;
+  t.resize(cs.numVariables(nv), 3 * cs.count, 0);
+  for (int k = 0; k < cs.count; ++k) {
+    t.A.block(3 * k, 0, 3, nv) = d.J_foot[cs.legs[k]];
+    t.b.segment(3 * k, 3) = -d.foot_Jdotv[cs.legs[k]];
+  }
+}
+
+/// Contact force regularisation, eq. 40: lambda_i = lambda_i^ref (the planner's forces).
+template <class TaskT, int Legs>
+void contactForceRegularisationTask(int nv, const ContactSet<Legs>& cs, const std::array<Vec3, std::size_t(Legs)>& f_ref, TaskT& t) {
+  t.resize(cs.numVariables(nv), 3 * cs.count, 0);
+  for (int k = 0; k < cs.count; ++k) {
+    t.A.block(3 * k, nv + 3 * k, 3, 3).setIdentity();
+    t.b.segment(3 * k, 3) = f_ref[cs.legs[k]];
+  }
+}
+
+/// Cartesian position rows, eqs. 41-43, written at `row`:
+///   A = [J, 0],  b = a_ref + Kp (p_ref - p) + Kd (v_ref - Jv) - Jdot v.
+template <class TaskT, class Jac>
+void cartesianPositionRows(TaskT& t, int row, const Jac& J, const Vec3& Jdotv, const Vec3& p, const Vec3& v,
+                           const Vec3& p_ref, const Vec3& v_ref, const Vec3& a_ref, const Vec3& kp, const Vec3& kd) {
+  t.A.block(row, 0, 3, J.cols()) = J;
+  t.b.segment(row, 3) = a_ref + kp.cwiseProduct(p_ref - p) + kd.cwiseProduct(v_ref - v) - Jdotv;
+}
+
+/// CoM position task (eqs. 41-43 on the centre of mass).
+template <class ModelT, class TaskT, int Legs>
+void comPositionTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const Vec3& p_ref, const Vec3& v_ref,
+                     const Vec3& a_ref, const Vec3& kp, const Vec3& kd, TaskT& t) {
+  t.resize(cs.numVariables(ModelT::nv), 3, 0);
+  cartesianPositionRows(t, 0, d.J_com, d.com_Jdotv, d.com, d.com_vel, p_ref, v_ref, a_ref, kp, kd);
+}
+
+/// Swing foot position task (eqs. 41-43), 3 rows per swing foot.
+template <class ModelT, class TaskT, int Legs>
+void swingFootTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const std::array<Vec3, std::size_t(Legs)>& p_ref,
+                   const std::array<Vec3, std::size_t(Legs)>& v_ref, const std::array<Vec3, std::size_t(Legs)>& a_ref, const Vec3& kp,
+                   const Vec3& kd, TaskT& t) {
+  t.resize(cs.numVariables(ModelT::nv), 3 * (Legs - cs.count), 0);
+  int row = 0;
+  for (int l = 0; l < Legs; ++l) {
+    if (cs.stance[l]) continue;
+    cartesianPositionRows(t, row, d.J_foot[l], d.foot_Jdotv[l], d.foot_pos[l], d.foot_vel[l], p_ref[l], v_ref[l],
+                          a_ref[l], kp, kd);
+    row += 3;
+  }
+}
+
+/// Base orientation, eqs. 44-46. With the world angular velocity in v,
+/// J_ori = [0 I 0] and Jdot_ori v = 0; the error is in the world frame:
+///   b = wdot_ref + Kp R Log(R^T R_ref) + Kd (w_ref - w).
+template <class ModelT, class TaskT, int Legs>
+void baseOrientationTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const typename ModelT::TangentVector& v,
+                         const Mat3& R_ref, const Vec3& w_ref, const Vec3& wdot_ref, const Vec3& kp, const Vec3& kd,
+                         TaskT& t) {
+  t.resize(cs.numVariables(ModelT::nv), 3, 0);
+  t.A.block(0, 3, 3, 3).setIdentity();
+  const Mat3& R = d.oMb.R;
+  const Vec3 e = R * logSO3(R.transpose() * R_ref);
+  t.b.segment(0, 3) = wdot_ref + kp.cwiseProduct(e) + kd.cwiseProduct(w_ref - v.template segment<3>(3));
+}
+
+/// Minimum motion / nominal posture, eq. 47: joint accelerations
+///   qdd = Kp (q_nom - q) + Kd (v_nom - qd),  A = [[0 I] 0]  (v_nom = 0).
+template <class ModelT, class TaskT, int Legs>
+void postureTask(const ContactSet<Legs>& cs, const typename ModelT::ConfigVector& q,
+                 const typename ModelT::TangentVector& v, const typename ModelT::JointVector& q_nom, double kp,
+                 double kd, TaskT& t) {
+  constexpr int nj = ModelT::nj;
+  t.resize(cs.numVariables(ModelT::nv), nj, 0);
+  t.A.block(0, 6, nj, nj).setIdentity();
+  t.b = kp * (q_nom - q.template tail<nj>()) - kd * v.template tail<nj>();
+}
+
+// ---- eq. 32 ------------------------------------------------------------------------
+
+/// Joint torques from the solution, eq. 32: tau = M_a vdot + h_a - J_ca^T lambda.
+template <class ModelT, int Legs, class ZVec>
+typename ModelT::JointVector jointTorques(const Data<ModelT>& d, const ContactSet<Legs>& cs, const ZVec& z) {
+  constexpr int nv = ModelT::nv, nj = ModelT::nj;
+  typename ModelT::JointVector tau = d.h.template tail<nj>();
+  tau.noalias() += d.M.template bottomRows<nj>() * z.head(nv);
+  for (int k = 0; k < cs.count; ++k)
+    tau.noalias() -= d.J_foot[cs.legs[k]].template rightCols<nj>().transpose() * z.segment(nv + 3 * k, 3);
+  return tau;
+}
+
+}  // namespace quadctl::wbc
