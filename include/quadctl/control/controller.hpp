@@ -1,0 +1,406 @@
+#pragma once
+// Controller<ModelT>: one control tick of the paper's framework (Fig. 1):
+//
+//   state (q, v, contact flags, time) + command (body twist, gait)
+//     -> input checks (safety.hpp)
+//     -> robot terms: FK, M, h, Jacobians, CoM (wbc::computeRobotTerms)
+//     -> MotionPlanner (planner/planner.hpp): body reference, gait,
+//        footholds, swing references, SRB contact forces
+//     -> WholeBodyController (wbc/): tasks, strict hierarchy, eq. 32
+//     -> hybrid joint command (eqs. 59-61), safe mode on faults
+//
+//   auto model = quadctl::loadUrdf<4, 3>(path).model;
+//   quadctl::control::Controller<decltype(model)> ctl(model);   // A1 defaults
+//   ctl.config().wbc.mode = wbc::WbcMode::Weighted;              // optional
+//   const auto& cmd = ctl.tick(state, command);                  // every dt
+//   // cmd.q_des, v_des, tau_ff, kp, kd -> motors; ctl.diagnostics() -> log
+//
+// Configuration from the model (makeControllerConfig):
+//   * SRB mass = model.totalMass(); SRB inertia = the composite rotational
+//     inertia of the whole robot about its CoM at the nominal stance, in the
+//     base frame (SrbInertiaSource::CompositeNominal, default; consistent
+//     with the full model the WBC uses), or the paper's Table 1
+//     (SrbInertiaSource::Table1).
+//   * Hip offsets l_i of eq. 10: the horizontal position of each foot at the
+//     nominal stance relative to the CoM, base frame. That is
+//     model.hipPosition(l) plus the lateral thigh offset (0.0838 m on the A1),
+//     so the nominal foothold is under the foot, not under the hip joint.
+//   * Heights: feet are spheres of model.foot_radius and the foot point is
+//     the sphere centre, so the planner's ground plane for foot points is
+//     ground_height + foot_radius; its nominal (CoM) height is the CoM height
+//     at the nominal stance with the base origin at base_height.
+//   * The WBC's posture target is q_nominal; its friction pyramid and
+//     normal-force range follow the planner's (f_min 0 in the WBC: the
+//     planner keeps a margin, eq. 26 allows 0).
+// config() may be changed between ticks (WBC weights, priorities, gains,
+// joint gains, safety); planner parameters are copied into the planner at
+// construction, change them through planner() afterwards.
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "quadctl/control/diagnostics.hpp"
+#include "quadctl/control/joint_command.hpp"
+#include "quadctl/control/safety.hpp"
+#include "quadctl/dynamics/center_of_mass.hpp"
+#include "quadctl/dynamics/rnea.hpp"
+#include "quadctl/planner/planner.hpp"
+#include "quadctl/wbc/whole_body_controller.hpp"
+
+namespace quadctl::control {
+
+enum class SrbInertiaSource : int { CompositeNominal = 0, Table1 };
+/// Which feet the WBC treats as in contact.
+enum class ContactSource : int {
+  Planned = 0,         ///< the planner's stance flags (default; matches its forces)
+  PlannedAndMeasured,  ///< planned stance AND measured contact (late touch-down stays swing)
+};
+
+template <class ModelT>
+struct ControllerConfig {
+  static constexpr int kLegs = ModelT::kLegs;
+  using JointVector = typename ModelT::JointVector;
+
+  double dt = 0.002;          ///< s, tick period (500 Hz as in the paper)
+  double base_height = 0.30;  ///< m, nominal standing height of the base origin above the ground
+  double ground_height = 0.0; ///< world z of the flat ground
+  JointVector q_nominal = JointVector::Zero();  ///< nominal standing joint posture
+  SrbInertiaSource srb_inertia = SrbInertiaSource::CompositeNominal;
+  ContactSource contact_source = ContactSource::Planned;
+  planner::PlannerParams<kLegs> planner;
+  wbc::WbcConfig<ModelT::nj> wbc;
+  JointGainConfig<ModelT::kJointsPerLeg> gains;
+  SafetyConfig safety;
+};
+
+/// Nominal joint posture: (hip, thigh, calf) = (0, 0.8, -1.6) per leg for
+/// three-joint legs (the A1 stands at a base height of ~0.30 m with it; calf
+/// range is negative on the A1), zero otherwise.
+template <class ModelT>
+typename ModelT::JointVector nominalPosture() {
+  typename ModelT::JointVector q = ModelT::JointVector::Zero();
+  if constexpr (ModelT::kJointsPerLeg == 3)
+    for (int l = 0; l < ModelT::kLegs; ++l) q.template segment<3>(3 * l) = Vec3(0.0, 0.8, -1.6);
+  return q;
+}
+
+/// The nominal standing configuration: base at (0, 0, ground + base_height), level.
+template <class ModelT>
+typename ModelT::ConfigVector nominalConfiguration(const ModelT& model, double base_height,
+                                                   const typename ModelT::JointVector& q_nominal,
+                                                   double ground_height = 0.0) {
+  typename ModelT::ConfigVector q = neutralConfiguration(model);
+  q[2] = ground_height + base_height;
+  q.template tail<ModelT::nj>() = q_nominal;
+  return q;
+}
+
+/// Whole-robot rotational inertia about the CoM at q, in the base frame.
+template <class ModelT>
+Mat3 compositeInertiaAboutCom(const ModelT& model, const typename ModelT::ConfigVector& q) {
+  Data<ModelT> d;
+  forwardKinematics(model, d, q);
+  centerOfMass(model, d);
+  auto add = [&](const Inertia& I, const SE3& X, Mat3& acc) {
+    const Mat3 R = X.R;
+    const Vec3 r = X.act(I.c) - d.com;
+    acc += R * I.Ic * R.transpose() + I.m * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
+  };
+  Mat3 Ic = Mat3::Zero();
+  add(model.base_inertia, d.oMb, Ic);
+  for (int i = 0; i < ModelT::nj; ++i) add(model.body_inertia[i], d.oMi[i], Ic);
+  const Mat3& Rb = d.oMb.R;
+  return Rb.transpose() * Ic * Rb;
+}
+
+/// Fills the model-dependent parts of cfg (see the header): planner SRB,
+/// hip offsets, heights, dt; WBC posture and contact limits.
+template <class ModelT>
+void configureFromModel(const ModelT& model, ControllerConfig<ModelT>& cfg) {
+  constexpr int L = ModelT::kLegs;
+  const auto q0 = nominalConfiguration(model, cfg.base_height, cfg.q_nominal, cfg.ground_height);
+  Data<ModelT> d;
+  forwardKinematics(model, d, q0);
+  centerOfMass(model, d);
+  auto& P = cfg.planner;
+  P.dt = cfg.dt;
+  P.force.body.mass = model.totalMass();
+  if (cfg.srb_inertia == SrbInertiaSource::CompositeNominal)
+    P.force.body.inertia = compositeInertiaAboutCom(model, q0);
+  else
+    P.force.body.inertia = planner::SrbInertia::table1().inertia;
+  P.force.gravity = model.gravity;
+  const double foot_plane = cfg.ground_height + model.foot_radius;
+  P.body.ground_height = foot_plane;
+  P.foothold.ground_height = foot_plane;
+  P.body.nominal_height = d.com.z() - foot_plane;
+  for (int l = 0; l < L; ++l) {
+    Vec3 off = d.foot_pos[l] - d.com;  // base frame = world at the level nominal pose
+    off.z() = 0.0;
+    P.foothold.hip_offset[l] = off;
+  }
+  cfg.wbc.q_nominal = cfg.q_nominal;
+  cfg.wbc.mu = P.force.mu;
+  cfg.wbc.f_max = std::max(cfg.wbc.f_max, P.force.f_max);
+  cfg.safety.max_lin_cmd = P.body.max_lin_vel;
+  cfg.safety.max_ang_cmd = P.body.max_ang_vel;
+}
+
+/// Defaults for a model: nominalPosture, base_height 0.30 m, then configureFromModel.
+template <class ModelT>
+ControllerConfig<ModelT> makeControllerConfig(const ModelT& model, double base_height = 0.30) {
+  ControllerConfig<ModelT> cfg;
+  cfg.base_height = base_height;
+  cfg.q_nominal = nominalPosture<ModelT>();
+  configureFromModel(model, cfg);
+  return cfg;
+}
+
+/// Measured state, per the convention of model.hpp.
+template <class ModelT>
+struct ControllerState {
+  typename ModelT::ConfigVector q = ModelT::ConfigVector::Zero();   ///< [p, quat xyzw, joints]
+  typename ModelT::TangentVector v = ModelT::TangentVector::Zero(); ///< [v world, w world, qd]
+  std::array<bool, ModelT::kLegs> contact{};                        ///< measured contact flags
+  double time = 0.0;                                                ///< s
+};
+
+/// Operator command.
+struct ControllerCommand {
+  Vec3 lin_vel = Vec3::Zero();  ///< body frame (x forward, y left), m/s; z ignored
+  Vec3 ang_vel = Vec3::Zero();  ///< body frame, rad/s
+  std::optional<planner::GaitType> gait;  ///< force a gait; empty: chosen by speed
+  bool enable_walk = true;      ///< false: stand (gait forced to Stand)
+};
+
+template <class ModelT>
+class Controller {
+ public:
+  static constexpr int kLegs = ModelT::kLegs;
+  static constexpr int nj = ModelT::nj;
+  using Config = ControllerConfig<ModelT>;
+  using State = ControllerState<ModelT>;
+  using Command = ControllerCommand;
+  using Output = JointCommand<nj>;
+  using Wbc = wbc::WholeBodyController<ModelT>;
+  using Planner = planner::MotionPlanner<kLegs>;
+  using JointVector = typename ModelT::JointVector;
+
+  explicit Controller(const ModelT& model) : Controller(model, makeControllerConfig(model)) {}
+  Controller(const ModelT& model, const Config& cfg)
+      : model_(model), cfg_(cfg), planner_(cfg.planner), wbc_(model, cfg.wbc), safety_(cfg.safety) {}
+
+  /// One tick. Never allocates, never throws; always returns a finite command.
+  const Output& tick(const State& in, const Command& command) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    Diagnostics<kLegs>& dg = diag_;
+    const std::uint64_t tick_no = dg.tick + (ticked_ ? 1 : 0);
+    dg = Diagnostics<kLegs>();
+    dg.tick = tick_no;
+    ticked_ = true;
+    dg.time = in.time;
+    wbc_.config() = cfg_.wbc;
+    safety_.config() = cfg_.safety;
+
+    // ---- input ------------------------------------------------------------------
+    SafetyReason fault = SafetyReason::None;
+    q_ = in.q;
+    v_ = in.v;
+    if (!in.q.allFinite() || !in.v.allFinite() || !std::isfinite(in.time)) {
+      fault = SafetyReason::StateNotFinite;
+    } else {
+      const double qn = in.q.template segment<4>(3).norm();
+      if (std::abs(qn - 1.0) > cfg_.safety.quaternion_tolerance) {
+        fault = SafetyReason::QuaternionNotUnit;
+      } else {
+        q_.template segment<4>(3) /= qn;
+        dg.quaternion_renormalised = qn != 1.0;
+      }
+    }
+    planner::MotionCommand pc;
+    SafetyReason warning = SafetyReason::None;
+    limitCommand(command, pc, dg, warning);
+    const auto t1 = clock::now();
+    dg.stage_us[static_cast<int>(Stage::Input)] = us(t0, t1);
+
+    auto t2 = t1, t3 = t1, t4 = t1;
+    if (fault == SafetyReason::None) {
+      // ---- robot terms ---------------------------------------------------------------
+      wbc::computeRobotTerms(model_, data_, q_, v_);
+      if (std::acos(std::clamp(data_.oMb.R(2, 2), -1.0, 1.0)) > cfg_.safety.max_tilt)
+        fault = SafetyReason::BaseTiltExceeded;
+      t2 = clock::now();
+      dg.stage_us[static_cast<int>(Stage::RobotTerms)] = us(t1, t2);
+    }
+    if (fault == SafetyReason::None) {
+      // ---- planner ---------------------------------------------------------------------
+      measured_.com_pos = data_.com;
+      measured_.com_vel = data_.com_vel;
+      measured_.R = data_.oMb.R;
+      measured_.omega = v_.template segment<3>(3);
+      measured_.foot_pos = data_.foot_pos;
+      if (reset_planner_) {
+        planner_.reset(measured_);
+        reset_planner_ = false;
+        dg.planner_reset = true;
+      }
+      const planner::PlannerOutput<kLegs>& po = planner_.update(measured_, pc);
+      dg.planner_ran = true;
+      dg.planner = po.status;
+      dg.gait = po.gait;
+      t3 = clock::now();
+      dg.stage_us[static_cast<int>(Stage::Planner)] = us(t2, t3);
+
+      // ---- whole-body controller -------------------------------------------------------
+      fillReference(po, in.contact);
+      dg.stance = ref_.stance;
+      const typename Wbc::Solution& sol = wbc_.solve(data_, q_, v_, ref_);
+      dg.wbc_ran = true;
+      dg.wbc = wbc_.report();
+      if (!sol.success) fault = SafetyReason::WbcFailed;
+      for (int p = 0; p < dg.wbc.solver.num_levels && p < 1; ++p)
+        if (dg.wbc.solver.levels[p].status == wbc::LevelStatus::QpSlack) dg.constraints_relaxed = true;
+      if (dg.constraints_relaxed && warning == SafetyReason::None) warning = SafetyReason::ConstraintsRelaxed;
+      t4 = clock::now();
+      dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);
+
+      if (fault == SafetyReason::None) {
+        hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, cfg_.dt, candidate_);
+        if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
+      }
+    }
+
+    // ---- safety and output -------------------------------------------------------------
+    const bool state_ok = fault == SafetyReason::None || fault == SafetyReason::WbcFailed ||
+                          fault == SafetyReason::OutputNotFinite || fault == SafetyReason::BaseTiltExceeded;
+    if (fault == SafetyReason::None) {
+      bool resumed = false;
+      const SafetyMode m = safety_.onGood(resumed);
+      if (m == SafetyMode::Normal) {
+        out_ = candidate_;
+        last_valid_ = candidate_;
+        have_last_valid_ = true;
+      } else {
+        damping(true);
+      }
+      if (resumed) reset_planner_ = true;  // re-anchor after a damping episode
+      dg.reason = warning;
+    } else {
+      const SafetyMode m = safety_.onFault(have_last_valid_);
+      if (m == SafetyMode::HoldLast)
+        out_ = last_valid_;
+      else
+        damping(state_ok);
+      dg.reason = fault;
+      if (m == SafetyMode::Damping) reset_planner_ = true;
+    }
+    dg.mode = safety_.mode();
+    dg.safe_mode = dg.mode != SafetyMode::Normal;
+    dg.fault_ticks = safety_.faultTicks();
+    dg.reason_text = toString(dg.reason);
+    for (int i = 0; i < nj; ++i)
+      dg.max_torque_ratio = std::max(dg.max_torque_ratio, std::abs(out_.tau_ff[i]) / model_.tau_max[i]);
+    const auto t5 = clock::now();
+    dg.stage_us[static_cast<int>(Stage::JointCommand)] = us(fault == SafetyReason::None ? t4 : t1, t5);
+    dg.stage_us[static_cast<int>(Stage::Total)] = us(t0, t5);
+    return out_;
+  }
+
+  /// Forget the last valid command, the safety state and re-anchor the planner at the next tick.
+  void reset() {
+    safety_.reset();
+    have_last_valid_ = false;
+    reset_planner_ = true;
+  }
+
+  Config& config() { return cfg_; }
+  const Config& config() const { return cfg_; }
+  const Diagnostics<kLegs>& diagnostics() const { return diag_; }
+  const Output& output() const { return out_; }
+  Planner& planner() { return planner_; }
+  const Planner& planner() const { return planner_; }
+  const Wbc& wholeBodyController() const { return wbc_; }
+  const wbc::WbcReference<kLegs>& reference() const { return ref_; }
+  const Data<ModelT>& data() const { return data_; }
+  const ModelT& model() const { return model_; }
+
+ private:
+  template <class T>
+  static double us(T a, T b) {
+    return std::chrono::duration<double, std::micro>(b - a).count();
+  }
+
+  void limitCommand(const Command& c, planner::MotionCommand& pc, Diagnostics<kLegs>& dg, SafetyReason& warning) {
+    pc.gait = c.enable_walk ? c.gait : std::optional<planner::GaitType>(planner::GaitType::Stand);
+    if (!c.lin_vel.allFinite() || !c.ang_vel.allFinite()) {
+      pc.v_cmd.setZero();
+      pc.w_cmd.setZero();
+      dg.command_rejected = true;
+      warning = SafetyReason::CommandNotFinite;
+      return;
+    }
+    const Vec3& lv = cfg_.safety.max_lin_cmd;
+    const Vec3& av = cfg_.safety.max_ang_cmd;
+    for (int i = 0; i < 3; ++i) {
+      pc.v_cmd[i] = std::clamp(c.lin_vel[i], -lv[i], lv[i]);
+      pc.w_cmd[i] = std::clamp(c.ang_vel[i], -av[i], av[i]);
+    }
+    if (pc.v_cmd != c.lin_vel || pc.w_cmd != c.ang_vel) {
+      dg.command_clamped = true;
+      warning = SafetyReason::CommandClamped;
+    }
+  }
+
+  void fillReference(const planner::PlannerOutput<kLegs>& po, const std::array<bool, kLegs>& measured) {
+    ref_.com_pos = po.com_pos;
+    ref_.com_vel = po.com_vel;
+    ref_.com_acc = po.com_acc;
+    ref_.R = po.R;
+    ref_.omega = po.omega;
+    ref_.omega_dot = po.omega_dot;
+    for (int l = 0; l < kLegs; ++l) {
+      ref_.stance[l] = po.stance[l] && (cfg_.contact_source == ContactSource::Planned || measured[l]);
+      ref_.foot_pos[l] = po.foot_pos[l];
+      ref_.foot_vel[l] = po.foot_vel[l];
+      ref_.foot_acc[l] = po.foot_acc[l];
+      ref_.force[l] = po.force[l];
+    }
+  }
+
+  // Damping: Kp = 0, Kd > 0; q_des the measured joints (valid state) or the
+  // last commanded ones; tau_ff leg gravity compensation (valid state) or 0.
+  void damping(bool state_ok) {
+    JointVector q_hold = have_last_valid_ ? last_valid_.q_des : JointVector(JointVector::Zero());
+    JointVector tau = JointVector::Zero();
+    if (state_ok) {
+      q_hold = q_.template tail<nj>();
+      if (cfg_.safety.damping_torque == DampingTorque::LegGravity) {
+        gravityTerm(model_, data_, q_);
+        tau = data_.g.template tail<nj>();
+        for (int i = 0; i < nj; ++i) tau[i] = std::clamp(tau[i], -model_.tau_max[i], model_.tau_max[i]);
+      }
+    }
+    if (!q_hold.allFinite()) q_hold.setZero();
+    if (!tau.allFinite()) tau.setZero();
+    dampingJointCommand<ModelT>(q_hold, tau, cfg_.gains, out_);
+  }
+
+  ModelT model_;
+  Config cfg_;
+  Data<ModelT> data_;
+  Planner planner_;
+  Wbc wbc_;
+  SafetySupervisor safety_;
+  planner::MeasuredState<kLegs> measured_;
+  wbc::WbcReference<kLegs> ref_;
+  typename ModelT::ConfigVector q_ = ModelT::ConfigVector::Zero();
+  typename ModelT::TangentVector v_ = ModelT::TangentVector::Zero();
+  Output out_, candidate_, last_valid_;
+  bool have_last_valid_ = false;
+  bool reset_planner_ = true;
+  bool ticked_ = false;
+  Diagnostics<kLegs> diag_;
+};
+
+}  // namespace quadctl::control

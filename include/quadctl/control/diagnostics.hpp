@@ -1,0 +1,71 @@
+#pragma once
+// Diagnostics of one Controller tick, for logging by a simulator: safety
+// mode and reason, per-stage wall time (std::chrono::steady_clock, us), the
+// planner's status, the WBC's per-level status / iterations and per-task
+// residuals. A plain fixed-size struct (copyable, no heap).
+#include <array>
+#include <cstdint>
+
+#include "quadctl/control/safety.hpp"
+#include "quadctl/planner/planner.hpp"
+#include "quadctl/wbc/whole_body_controller.hpp"
+
+namespace quadctl::control {
+
+enum class Stage : int {
+  Input = 0,     ///< validation, command limits
+  RobotTerms,    ///< FK, M, h, Jacobians, CoM (wbc::computeRobotTerms)
+  Planner,       ///< MotionPlanner::update
+  Wbc,           ///< task assembly + hierarchical / weighted solve + eq. 32
+  JointCommand,  ///< eqs. 59-61 and safety
+  Total,         ///< the whole tick
+  Count
+};
+inline constexpr int kStageCount = static_cast<int>(Stage::Count);
+
+inline const char* toString(Stage s) {
+  switch (s) {
+    case Stage::Input: return "input";
+    case Stage::RobotTerms: return "robot_terms";
+    case Stage::Planner: return "planner";
+    case Stage::Wbc: return "wbc";
+    case Stage::JointCommand: return "joint_command";
+    case Stage::Total: return "total";
+    case Stage::Count: break;
+  }
+  return "unknown";
+}
+
+template <int Legs>
+struct Diagnostics {
+  std::uint64_t tick = 0;  ///< ticks since construction
+  double time = 0.0;       ///< input time of this tick
+
+  // Safety.
+  SafetyMode mode = SafetyMode::Normal;
+  bool safe_mode = false;                     ///< mode != Normal
+  SafetyReason reason = SafetyReason::None;   ///< the fault, or the most severe warning
+  const char* reason_text = "none";
+  int fault_ticks = 0;                        ///< consecutive fault ticks
+  bool command_clamped = false;
+  bool command_rejected = false;              ///< non-finite command replaced by zero
+  bool quaternion_renormalised = false;
+  bool constraints_relaxed = false;           ///< priority-0 rows infeasible (eq. 48 slacks used)
+  bool planner_reset = false;                 ///< the planner was (re-)anchored this tick
+
+  // Timing, microseconds, indexed by Stage.
+  std::array<double, kStageCount> stage_us{};
+
+  // Planner.
+  bool planner_ran = false;
+  planner::PlannerStatus planner;
+  planner::GaitType gait = planner::GaitType::Stand;
+  std::array<bool, Legs> stance{};   ///< contact set the WBC used
+
+  // Whole-body controller (levels: status, iterations, ranks; tasks: residuals).
+  bool wbc_ran = false;
+  wbc::WbcReport<wbc::kTaskCount> wbc;
+  double max_torque_ratio = 0.0;     ///< max |tau_ff| / tau_max
+};
+
+}  // namespace quadctl::control

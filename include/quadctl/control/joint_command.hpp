@@ -1,0 +1,101 @@
+#pragma once
+// Hybrid joint command (paper Sect. 3.4, eqs. 59-61).
+//
+// From the WBC's optimal accelerations vdot* and torques tau* (eq. 32):
+//   v_des = v_j + vdot*_j dt                         (eq. 59)
+//   q_des = q_j + v_j dt + 1/2 vdot*_j dt^2          (eq. 60)
+// and the joint drive applies (eq. 61, done by the motor / simulator)
+//   tau = Kp (q_des - q) + Kd (v_des - qd) + tau_ff,   tau_ff = tau*.
+// Kp and Kd are per joint, chosen per leg from the stance or swing gains.
+// q_des, v_des and tau_ff are clamped to the model's joint limits.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace quadctl::control {
+
+template <int Nj>
+struct JointCommand {
+  using JointVector = Eigen::Matrix<double, Nj, 1>;
+  JointVector q_des = JointVector::Zero();
+  JointVector v_des = JointVector::Zero();
+  JointVector tau_ff = JointVector::Zero();
+  JointVector kp = JointVector::Zero();
+  JointVector kd = JointVector::Zero();
+
+  /// Eq. 61 at the measured joint state.
+  JointVector torque(const JointVector& q, const JointVector& qd) const {
+    return kp.cwiseProduct(q_des - q) + kd.cwiseProduct(v_des - qd) + tau_ff;
+  }
+  bool allFinite() const {
+    return q_des.allFinite() && v_des.allFinite() && tau_ff.allFinite() && kp.allFinite() && kd.allFinite();
+  }
+};
+
+/// Gains of one leg's joints (k = 0 nearest the base: hip, thigh, calf on the A1).
+template <int JointsPerLeg>
+struct LegGains {
+  using Vec = Eigen::Matrix<double, JointsPerLeg, 1>;
+  Vec kp = Vec::Zero();
+  Vec kd = Vec::Zero();
+  static LegGains constant(double kp, double kd) {
+    LegGains g;
+    g.kp.setConstant(kp);
+    g.kd.setConstant(kd);
+    return g;
+  }
+};
+
+/// Joint gains for stance legs, swing legs and the damping (safe) mode.
+/// Defaults: a stance leg is torque-controlled (its position is fixed by the
+/// contact; a stiff Kp would fight the WBC), a light Kd; a swing leg gets a
+/// moderate PD around the one-tick prediction of eq. 60, which stiffens it
+/// against model error between ticks; damping: Kp = 0, Kd only.
+template <int JointsPerLeg>
+struct JointGainConfig {
+  LegGains<JointsPerLeg> stance = LegGains<JointsPerLeg>::constant(0.0, 1.0);
+  LegGains<JointsPerLeg> swing = LegGains<JointsPerLeg>::constant(25.0, 1.0);
+  LegGains<JointsPerLeg> damping = LegGains<JointsPerLeg>::constant(0.0, 2.0);
+};
+
+/// Eqs. 59-61: fills cmd from the measured (q, v), the WBC's vdot and tau,
+/// the stance flags and dt. ModelT supplies sizes and joint limits.
+template <class ModelT>
+void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector& q,
+                        const typename ModelT::TangentVector& v, const typename ModelT::TangentVector& vdot,
+                        const typename ModelT::JointVector& tau, const std::array<bool, ModelT::kLegs>& stance,
+                        const JointGainConfig<ModelT::kJointsPerLeg>& gains, double dt, JointCommand<ModelT::nj>& cmd) {
+  constexpr int nj = ModelT::nj, J = ModelT::kJointsPerLeg;
+  const auto qj = q.template tail<nj>();
+  const auto vj = v.template tail<nj>();
+  const auto aj = vdot.template tail<nj>();
+  for (int i = 0; i < nj; ++i) {
+    const double vd = vj[i] + aj[i] * dt;                               // eq. 59
+    const double qd = qj[i] + vj[i] * dt + 0.5 * aj[i] * dt * dt;        // eq. 60
+    cmd.v_des[i] = std::clamp(vd, -model.v_max[i], model.v_max[i]);
+    cmd.q_des[i] = std::clamp(qd, model.q_min[i], model.q_max[i]);
+    cmd.tau_ff[i] = std::clamp(tau[i], -model.tau_max[i], model.tau_max[i]);
+  }
+  for (int l = 0; l < ModelT::kLegs; ++l) {
+    const LegGains<J>& g = stance[l] ? gains.stance : gains.swing;
+    cmd.kp.template segment<J>(l * J) = g.kp;
+    cmd.kd.template segment<J>(l * J) = g.kd;
+  }
+}
+
+/// The damping (safe) command: Kp = 0, Kd = gains.damping.kd, v_des = 0,
+/// q_des = q_hold, tau_ff = tau_ff (gravity compensation or zero).
+template <class ModelT>
+void dampingJointCommand(const typename ModelT::JointVector& q_hold, const typename ModelT::JointVector& tau_ff,
+                         const JointGainConfig<ModelT::kJointsPerLeg>& gains, JointCommand<ModelT::nj>& cmd) {
+  constexpr int J = ModelT::kJointsPerLeg;
+  cmd.q_des = q_hold;
+  cmd.v_des.setZero();
+  cmd.tau_ff = tau_ff;
+  cmd.kp.setZero();
+  for (int l = 0; l < ModelT::kLegs; ++l) cmd.kd.template segment<J>(l * J) = gains.damping.kd;
+}
+
+}  // namespace quadctl::control

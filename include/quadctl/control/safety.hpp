@@ -1,0 +1,124 @@
+#pragma once
+// Input validation and the safe-mode state machine of the Controller.
+//
+// Faults (the tick cannot produce a trustworthy WBC solution):
+//   StateNotFinite, QuaternionNotUnit, BaseTiltExceeded, WbcFailed,
+//   OutputNotFinite.
+// On a fault tick the controller returns the last valid joint command for
+// at most SafetyConfig::hold_ticks consecutive fault ticks, then the damping
+// command (Kp = 0, Kd > 0, tau_ff = leg gravity compensation or zero). After
+// damping it needs recovery_ticks consecutive good ticks to resume (and
+// re-anchors the planner).
+// Warnings (the tick runs normally, the diagnostics say so):
+//   CommandNotFinite (replaced by zero), CommandClamped (out of range, clamped),
+//   ConstraintsRelaxed (priority-0 rows infeasible: the slacks of eq. 48 were used).
+#include <algorithm>
+#include <cmath>
+
+#include "quadctl/spatial/so3.hpp"
+
+namespace quadctl::control {
+
+enum class SafetyReason : int {
+  None = 0,
+  StateNotFinite,      ///< NaN/Inf in q, v or time
+  QuaternionNotUnit,   ///< | |quat| - 1 | > quaternion_tolerance
+  BaseTiltExceeded,    ///< the base is tilted more than max_tilt (fallen)
+  WbcFailed,           ///< a level's QP failed (status in the diagnostics)
+  OutputNotFinite,     ///< the joint command came out non-finite
+  CommandNotFinite,    ///< warning: the command was not finite, zero used
+  CommandClamped,      ///< warning: the command was out of range, clamped
+  ConstraintsRelaxed,  ///< warning: hard rows infeasible, least-violating solution (eq. 48)
+};
+
+inline const char* toString(SafetyReason r) {
+  switch (r) {
+    case SafetyReason::None: return "none";
+    case SafetyReason::StateNotFinite: return "state not finite";
+    case SafetyReason::QuaternionNotUnit: return "quaternion not unit";
+    case SafetyReason::BaseTiltExceeded: return "base tilt exceeded";
+    case SafetyReason::WbcFailed: return "whole-body QP failed";
+    case SafetyReason::OutputNotFinite: return "joint command not finite";
+    case SafetyReason::CommandNotFinite: return "command not finite (zero used)";
+    case SafetyReason::CommandClamped: return "command out of range (clamped)";
+    case SafetyReason::ConstraintsRelaxed: return "hard constraints relaxed (eq. 48 slacks)";
+  }
+  return "unknown";
+}
+
+inline bool isFault(SafetyReason r) {
+  return r == SafetyReason::StateNotFinite || r == SafetyReason::QuaternionNotUnit ||
+         r == SafetyReason::BaseTiltExceeded || r == SafetyReason::WbcFailed || r == SafetyReason::OutputNotFinite;
+}
+
+enum class SafetyMode : int {
+  Normal = 0,  ///< the WBC's command
+  HoldLast,    ///< fault: the last valid command, repeated
+  Damping,     ///< fault for longer than hold_ticks (or no valid command yet)
+};
+
+inline const char* toString(SafetyMode m) {
+  switch (m) {
+    case SafetyMode::Normal: return "normal";
+    case SafetyMode::HoldLast: return "hold-last";
+    case SafetyMode::Damping: return "damping";
+  }
+  return "unknown";
+}
+
+enum class DampingTorque : int { Zero = 0, LegGravity };
+
+struct SafetyConfig {
+  int hold_ticks = 10;                ///< fault ticks served by the last valid command (20 ms at 500 Hz)
+  int recovery_ticks = 5;             ///< good ticks needed to leave Damping
+  double quaternion_tolerance = 1e-3; ///< larger deviations are a fault; smaller ones are renormalised
+  double max_tilt = 1.3;              ///< rad, angle of the base z axis from vertical
+  DampingTorque damping_torque = DampingTorque::LegGravity;  ///< with a valid state; else zero
+  Vec3 max_lin_cmd = Vec3(1.5, 0.6, 0.0);  ///< |v_cmd| per body axis, m/s (z ignored)
+  Vec3 max_ang_cmd = Vec3(2.5, 2.5, 2.5);  ///< |w_cmd| per body axis, rad/s
+};
+
+/// The state machine; one call per tick.
+class SafetySupervisor {
+ public:
+  explicit SafetySupervisor(const SafetyConfig& c = SafetyConfig()) : cfg_(c) {}
+  SafetyConfig& config() { return cfg_; }
+  const SafetyConfig& config() const { return cfg_; }
+
+  /// A fault tick: returns the mode to serve it with.
+  SafetyMode onFault(bool have_last_valid) {
+    good_ = 0;
+    ++faults_;
+    mode_ = (mode_ != SafetyMode::Damping && have_last_valid && faults_ <= cfg_.hold_ticks) ? SafetyMode::HoldLast
+                                                                                            : SafetyMode::Damping;
+    return mode_;
+  }
+  /// A good tick (valid inputs and WBC solution): Normal unless still recovering
+  /// from Damping. `resumed` is set on the tick Normal operation resumes after Damping.
+  SafetyMode onGood(bool& resumed) {
+    resumed = false;
+    faults_ = 0;
+    if (mode_ == SafetyMode::Damping) {
+      if (++good_ < cfg_.recovery_ticks) return mode_;
+      resumed = true;
+    }
+    good_ = 0;
+    mode_ = SafetyMode::Normal;
+    return mode_;
+  }
+  SafetyMode mode() const { return mode_; }
+  int faultTicks() const { return faults_; }
+  void reset() {
+    mode_ = SafetyMode::Normal;
+    faults_ = 0;
+    good_ = 0;
+  }
+
+ private:
+  SafetyConfig cfg_;
+  SafetyMode mode_ = SafetyMode::Normal;
+  int faults_ = 0;
+  int good_ = 0;
+};
+
+}  // namespace quadctl::control

@@ -1,0 +1,324 @@
+// Controller<A1>: a whole tick (planner -> WBC -> joint commands), heap
+// freedom for 4, 2 and 0 stance feet, the hybrid command of eqs. 59-61,
+// bad inputs and the safe mode, run-time reconfiguration.
+#include <doctest/doctest.h>
+
+#include <random>
+#include <string>
+
+#include "alloc_counter.hpp"
+#include "quadctl/control/controller.hpp"
+#include "quadctl/io/urdf.hpp"
+#include "synthetic_trot.hpp"
+
+using namespace quadctl;
+using namespace quadctl::control;
+using A1 = Model<4, 3>;
+using Ctl = Controller<A1>;
+
+namespace {
+
+const A1& a1() {
+  static const A1 m = loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf").model;
+  return m;
+}
+
+Ctl::State standingState(const A1& m) {
+  Ctl::State s;
+  s.q = nominalConfiguration(m, 0.30, nominalPosture<A1>());
+  s.v.setZero();
+  s.contact = {true, true, true, true};
+  return s;
+}
+
+bool bounded(const A1& m, const Ctl::Output& o) {
+  if (!o.allFinite()) return false;
+  for (int i = 0; i < A1::nj; ++i)
+    if (std::abs(o.tau_ff[i]) > m.tau_max[i] * (1 + 1e-12) || o.kp[i] < 0 || o.kd[i] < 0) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("configuration from the model: mass, composite inertia, hip offsets, heights") {
+  const A1& m = a1();
+  const auto cfg = makeControllerConfig(m);
+  CHECK(cfg.planner.force.body.mass == doctest::Approx(m.totalMass()));
+  const Mat3 I = cfg.planner.force.body.inertia;
+  CHECK((I - I.transpose()).norm() < 1e-12);
+  CHECK(I.eigenvalues().real().minCoeff() > 0.0);
+  // Feet at the nominal stance: the foot points sit near foot_radius above the ground.
+  Data<A1> d;
+  forwardKinematics(m, d, nominalConfiguration(m, cfg.base_height, cfg.q_nominal));
+  for (int l = 0; l < 4; ++l) CHECK(std::abs(d.foot_pos[l].z() - m.foot_radius) < 0.02);
+  CHECK(cfg.planner.foothold.ground_height == doctest::Approx(m.foot_radius));
+  for (int l = 0; l < 4; ++l) {
+    const Vec3 hip = m.hipPosition(l);
+    CHECK(std::abs(cfg.planner.foothold.hip_offset[l].x() - hip.x()) < 0.05);
+    CHECK(std::abs(cfg.planner.foothold.hip_offset[l].y()) > std::abs(hip.y()));  // plus the thigh offset
+  }
+  // A1 joint limits: the nominal posture is inside them.
+  for (int i = 0; i < 12; ++i) {
+    CHECK(cfg.q_nominal[i] > m.q_min[i]);
+    CHECK(cfg.q_nominal[i] < m.q_max[i]);
+  }
+  MESSAGE("SRB mass " << cfg.planner.force.body.mass << " kg, composite inertia diag "
+                      << I.diagonal().transpose() << " kg m^2, CoM height " << cfg.planner.body.nominal_height);
+}
+
+TEST_CASE("hybrid joint command, eqs. 59-61") {
+  const A1& m = a1();
+  A1::ConfigVector q = nominalConfiguration(m, 0.3, nominalPosture<A1>());
+  A1::TangentVector v = A1::TangentVector::Constant(0.5), a = A1::TangentVector::Constant(-3.0);
+  A1::JointVector tau = A1::JointVector::Constant(5.0);
+  tau[2] = 100.0;  // beyond the limit: clamped
+  JointGainConfig<3> g;
+  g.stance = LegGains<3>::constant(0.0, 1.5);
+  g.swing = LegGains<3>::constant(30.0, 0.7);
+  JointCommand<12> c;
+  const double dt = 0.002;
+  hybridJointCommand(m, q, v, a, tau, {true, false, true, false}, g, dt, c);
+  for (int i = 0; i < 12; ++i) {
+    CHECK(c.v_des[i] == doctest::Approx(0.5 - 3.0 * dt));
+    CHECK(c.q_des[i] == doctest::Approx(q[7 + i] + 0.5 * dt - 0.5 * 3.0 * dt * dt));
+    const bool stance = (i / 3) % 2 == 0;
+    CHECK(c.kp[i] == (stance ? 0.0 : 30.0));
+    CHECK(c.kd[i] == (stance ? 1.5 : 0.7));
+  }
+  CHECK(c.tau_ff[2] == m.tau_max[2]);
+  CHECK(c.tau_ff[0] == 5.0);
+  // eq. 61 at the predicted state is the feed-forward plus the PD on the prediction error.
+  const A1::JointVector t61 = c.torque(q.tail<12>(), v.tail<12>());
+  CHECK(t61.allFinite());
+}
+
+TEST_CASE("controller: standing, normal ticks, forces carry the weight") {
+  const A1& m = a1();
+  Ctl ctl(m);
+  Ctl::State s = standingState(m);
+  Ctl::Command cmd;
+  for (int k = 0; k < 100; ++k) {
+    s.time = k * 0.002;
+    const auto& out = ctl.tick(s, cmd);
+    REQUIRE(bounded(m, out));
+    const auto& dg = ctl.diagnostics();
+    CHECK((dg.mode == SafetyMode::Normal));
+    CHECK(!dg.safe_mode);
+    CHECK(dg.wbc.success);
+  }
+  const auto& sol = ctl.wholeBodyController().solution();
+  double fz = 0.0;
+  for (const auto& f : sol.force) fz += f.z();
+  CHECK(fz == doctest::Approx(m.totalMass() * 9.81).epsilon(0.25));
+  const auto& dg = ctl.diagnostics();
+  MESSAGE("standing: sum f_z " << fz << " N (m g " << m.totalMass() * 9.81 << "), stage us: input "
+                               << dg.stage_us[0] << ", terms " << dg.stage_us[1] << ", planner " << dg.stage_us[2]
+                               << ", wbc " << dg.stage_us[3] << ", total " << dg.stage_us[5]);
+  CHECK(dg.stage_us[static_cast<int>(Stage::Total)] > 0.0);
+}
+
+TEST_CASE("controller: a whole tick is heap-free with 4, 2 and 0 stance feet") {
+  const A1& m = a1();
+  quadctl_bench::SyntheticTrot<A1> trot;
+  for (int mode = 0; mode < 2; ++mode) {
+    auto cfg = makeControllerConfig(m);
+    cfg.contact_source = ContactSource::PlannedAndMeasured;  // measured flags pick the contact set
+    cfg.wbc.mode = mode ? wbc::WbcMode::Weighted : wbc::WbcMode::Hierarchical;
+    Ctl ctl(m, cfg);
+    Ctl::State s = standingState(m);
+    Ctl::Command cmd;
+    for (int k = 0; k < 20; ++k) ctl.tick(s, cmd);  // warm up outside the scope
+    const std::array<std::array<bool, 4>, 3> sets{{{true, true, true, true}, {true, false, false, true}, {false, false, false, false}}};
+    for (const auto& c : sets) {
+      s.contact = c;
+      int nc = 0;
+      for (bool b : c) nc += b;
+      long allocs = 0;
+      int stance_seen = -1;
+      bool all_ok = true;
+      {
+        quadctl_test::NoHeapScope scope;
+        for (int k = 0; k < 20; ++k) {
+          s.time += 0.002;
+          const auto& out = ctl.tick(s, cmd);
+          all_ok = all_ok && out.allFinite() && !ctl.diagnostics().safe_mode;
+          stance_seen = ctl.wholeBodyController().report().num_contacts;
+        }
+        allocs = scope.allocations();
+      }
+      CHECK(allocs == 0);
+      CHECK(all_ok);
+      CHECK(stance_seen == nc);
+    }
+    // The planner's own trot on the synthetic trotting states (Planned contacts).
+    auto cfg2 = makeControllerConfig(m);
+    cfg2.wbc.mode = cfg.wbc.mode;
+    Ctl ctl2(m, cfg2);
+    Ctl::Command walk;
+    walk.lin_vel = Vec3(0.3, 0.0, 0.0);
+    walk.gait = planner::GaitType::Trot;
+    Ctl::State st;
+    for (int k = 0; k < 50; ++k) {
+      trot.stateAt(m, k * 0.002, st.q, st.v, st.contact);
+      st.time = k * 0.002;
+      ctl2.tick(st, walk);
+    }
+    long allocs = 0;
+    std::array<int, 5> seen{};
+    {
+      quadctl_test::NoHeapScope scope;
+      for (int k = 50; k < 600; ++k) {
+        trot.stateAt(m, k * 0.002, st.q, st.v, st.contact);
+        st.time = k * 0.002;
+        const auto& out = ctl2.tick(st, walk);
+        CHECK(out.allFinite());
+        ++seen[ctl2.wholeBodyController().report().num_contacts];
+      }
+      allocs = scope.allocations();
+    }
+    CHECK(allocs == 0);
+    CHECK(seen[2] > 0);  // the planner trotted: two feet in stance
+    MESSAGE("mode " << mode << ": ticks with 4/3/2 stance feet under the planner's trot: " << seen[4] << "/"
+                    << seen[3] << "/" << seen[2]);
+  }
+}
+
+TEST_CASE("controller: bad inputs give a clear status and safe, bounded commands") {
+  const A1& m = a1();
+  auto cfg = makeControllerConfig(m);
+  cfg.safety.hold_ticks = 3;
+  cfg.safety.recovery_ticks = 2;
+  Ctl ctl(m, cfg);
+  Ctl::State s = standingState(m);
+  Ctl::Command cmd;
+  for (int k = 0; k < 10; ++k) ctl.tick(s, cmd);
+  const Ctl::Output last = ctl.output();
+
+  SUBCASE("NaN in the state: hold the last valid command, then damping") {
+    Ctl::State bad = s;
+    bad.v[7] = std::nan("");
+    for (int k = 1; k <= 6; ++k) {
+      const auto& out = ctl.tick(bad, cmd);
+      const auto& dg = ctl.diagnostics();
+      CHECK((dg.reason == SafetyReason::StateNotFinite));
+      CHECK(dg.safe_mode);
+      CHECK(bounded(m, out));
+      if (k <= 3) {
+        CHECK((dg.mode == SafetyMode::HoldLast));
+        CHECK(out.tau_ff == last.tau_ff);
+        CHECK(out.q_des == last.q_des);
+      } else {
+        CHECK((dg.mode == SafetyMode::Damping));
+        CHECK(out.kp.isZero());
+        CHECK(out.kd.minCoeff() > 0.0);
+        CHECK(out.v_des.isZero());
+      }
+    }
+    CHECK(std::string(ctl.diagnostics().reason_text) == "state not finite");
+    // Recovery after recovery_ticks good ticks.
+    ctl.tick(s, cmd);
+    CHECK((ctl.diagnostics().mode == SafetyMode::Damping));
+    ctl.tick(s, cmd);
+    CHECK((ctl.diagnostics().mode == SafetyMode::Normal));
+    ctl.tick(s, cmd);
+    CHECK((ctl.diagnostics().mode == SafetyMode::Normal));
+    CHECK(ctl.diagnostics().wbc.success);
+  }
+  SUBCASE("non-unit quaternion") {
+    Ctl::State bad = s;
+    bad.q.segment<4>(3) *= 1.1;
+    const auto& out = ctl.tick(bad, cmd);
+    CHECK((ctl.diagnostics().reason == SafetyReason::QuaternionNotUnit));
+    CHECK((ctl.diagnostics().mode == SafetyMode::HoldLast));
+    CHECK(bounded(m, out));
+    // A tiny deviation is renormalised, not a fault.
+    Ctl::State ok = s;
+    ok.q.segment<4>(3) *= 1.0 + 1e-5;
+    ctl.tick(ok, cmd);
+    CHECK((ctl.diagnostics().mode == SafetyMode::Normal));
+    CHECK(ctl.diagnostics().quaternion_renormalised);
+  }
+  SUBCASE("out-of-range and non-finite commands: clamped / rejected and flagged, control continues") {
+    Ctl::Command big;
+    big.lin_vel = Vec3(10.0, -5.0, 0.0);
+    big.ang_vel = Vec3(0.0, 0.0, 40.0);
+    const auto& out = ctl.tick(s, big);
+    CHECK(ctl.diagnostics().command_clamped);
+    CHECK((ctl.diagnostics().reason == SafetyReason::CommandClamped));
+    CHECK((ctl.diagnostics().mode == SafetyMode::Normal));
+    CHECK(bounded(m, out));
+    Ctl::Command nan;
+    nan.lin_vel.x() = std::nan("");
+    ctl.tick(s, nan);
+    CHECK(ctl.diagnostics().command_rejected);
+    CHECK((ctl.diagnostics().reason == SafetyReason::CommandNotFinite));
+    CHECK((ctl.diagnostics().mode == SafetyMode::Normal));
+  }
+  SUBCASE("infeasible priority-0 level: least-violating solution, flagged") {
+    ctl.config().wbc.f_min = 100.0;  // f_min > f_max: the pyramid rows cannot all hold
+    ctl.config().wbc.f_max = 50.0;
+    const auto& out = ctl.tick(s, cmd);
+    const auto& dg = ctl.diagnostics();
+    CHECK(dg.wbc.success);
+    CHECK(dg.constraints_relaxed);
+    CHECK((dg.reason == SafetyReason::ConstraintsRelaxed));
+    CHECK((dg.wbc.solver.levels[0].status == wbc::LevelStatus::QpSlack));
+    CHECK(bounded(m, out));
+  }
+  SUBCASE("a failing QP: hold, then damping, the status says which level") {
+    ctl.config().wbc.f_min = 100.0;
+    ctl.config().wbc.f_max = 50.0;
+    ctl.config().wbc.qp.max_iterations = 1;  // the QPs cannot finish
+    for (int k = 1; k <= 5; ++k) {
+      const auto& out = ctl.tick(s, cmd);
+      const auto& dg = ctl.diagnostics();
+      CHECK((dg.reason == SafetyReason::WbcFailed));
+      CHECK(!dg.wbc.success);
+      CHECK(dg.wbc.solver.failed_level >= 0);
+      CHECK(bounded(m, out));
+      CHECK((dg.mode == (k <= 3 ? SafetyMode::HoldLast : SafetyMode::Damping)));
+    }
+  }
+  SUBCASE("fallen robot (base upside down): damping after the hold") {
+    Ctl::State bad = s;
+    setBaseQuaternion<A1>(bad.q, Quat(rotX(3.0)));
+    for (int k = 0; k < 5; ++k) ctl.tick(bad, cmd);
+    CHECK((ctl.diagnostics().reason == SafetyReason::BaseTiltExceeded));
+    CHECK((ctl.diagnostics().mode == SafetyMode::Damping));
+    CHECK(bounded(m, ctl.output()));
+  }
+  SUBCASE("no valid command yet: damping straight away") {
+    Ctl fresh(m, cfg);
+    Ctl::State bad = s;
+    bad.q[0] = std::numeric_limits<double>::infinity();
+    const auto& out = fresh.tick(bad, cmd);
+    CHECK((fresh.diagnostics().mode == SafetyMode::Damping));
+    CHECK(out.allFinite());
+    CHECK(out.kp.isZero());
+  }
+}
+
+TEST_CASE("controller: weights, priorities and the mode change at run time without allocation") {
+  const A1& m = a1();
+  Ctl ctl(m);
+  Ctl::State s = standingState(m);
+  Ctl::Command cmd;
+  for (int k = 0; k < 5; ++k) ctl.tick(s, cmd);
+  quadctl_test::NoHeapScope scope;
+  ctl.config().wbc.mode = wbc::WbcMode::Weighted;
+  ctl.tick(s, cmd);
+  CHECK((ctl.diagnostics().wbc.mode == wbc::WbcMode::Weighted));
+  CHECK(ctl.diagnostics().wbc.success);
+  ctl.config().wbc.mode = wbc::WbcMode::Hierarchical;
+  ctl.config().wbc.task(wbc::TaskId::Posture).priority = 2;  // posture joins level 2
+  ctl.config().wbc.task(wbc::TaskId::BaseOrientation).weight = 2.0;
+  ctl.config().wbc.gains.com_kp = Vec3(10.0, 10.0, 10.0);
+  ctl.config().gains.stance = LegGains<3>::constant(5.0, 0.5);
+  ctl.tick(s, cmd);
+  const auto& dg = ctl.diagnostics();
+  CHECK(dg.wbc.success);
+  CHECK(dg.wbc.solver.num_levels == 3);
+  CHECK(dg.wbc.tasks[static_cast<int>(wbc::TaskId::Posture)].priority == 2);
+  CHECK(ctl.output().kp[0] == 5.0);
+  CHECK(scope.allocations() == 0);
+}
