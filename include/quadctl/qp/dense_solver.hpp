@@ -190,16 +190,21 @@ Status Solver<NMax, MEqMax, MInMax>::validate(const ProblemType& p) const noexce
   if (p.u.size() != min) return Status::InvalidInput;
   if (!(settings.regularization >= 0.0) || !std::isfinite(settings.regularization)) return Status::InvalidInput;
   if (!(settings.feasibility_tol > 0.0) || !(settings.dependency_tol >= 0.0)) return Status::InvalidInput;
-  if (!p.H.allFinite() || !p.g.allFinite()) return Status::InvalidInput;
-  if (meq > 0 && (!p.A.allFinite() || !p.b.allFinite())) return Status::InvalidInput;
-  if (min > 0 && !p.C.allFinite()) return Status::InvalidInput;
+  // x * 0 is 0 for finite x and NaN for +-inf / NaN (needs IEEE semantics,
+  // i.e. no -ffast-math): one vectorised sum per matrix.
+  auto finite = [](const auto& m) { return !std::isnan((m.array() * 0.0).sum()); };
+  if (!finite(p.H) || !finite(p.g)) return Status::InvalidInput;
+  if (meq > 0 && (!finite(p.A) || !finite(p.b))) return Status::InvalidInput;
+  if (min > 0 && !finite(p.C)) return Status::InvalidInput;
   for (int i = 0; i < min; ++i)
     if (std::isnan(p.l[i]) || std::isnan(p.u[i])) return Status::InvalidInput;
   // Symmetry: |H_ij - H_ji| <= 1e-9 * max|H|.
   const double hmax = p.H.cwiseAbs().maxCoeff();
+  const double* h = p.H.data();
+  double asym = 0.0;
   for (int j = 0; j < n; ++j)
-    for (int i = j + 1; i < n; ++i)
-      if (std::abs(p.H(i, j) - p.H(j, i)) > 1e-9 * hmax) return Status::InvalidInput;
+    for (int i = j + 1; i < n; ++i) asym = std::max(asym, std::abs(h[i + j * n] - h[j + i * n]));
+  if (asym > 1e-9 * hmax) return Status::InvalidInput;
   return Status::Optimal;
 }
 
@@ -222,10 +227,14 @@ bool Solver<NMax, MEqMax, MInMax>::factorize() noexcept {
     L_(k, k) = lkk;
     const int m = n - k - 1;
     if (m == 0) break;
-    L_.col(k).segment(k + 1, m) /= lkk;
+    double* __restrict__ lk = L_.col(k).data();
+    const double inv = 1.0 / lkk;
+    for (int i = k + 1; i < n; ++i) lk[i] *= inv;
     for (int j = k + 1; j < n; ++j) {
-      const double ljk = L_(j, k);
-      if (ljk != 0.0) L_.col(j).segment(j, n - j) -= ljk * L_.col(k).segment(j, n - j);
+      const double ljk = lk[j];
+      if (ljk == 0.0) continue;
+      double* __restrict__ lj = L_.col(j).data();
+      for (int i = j; i < n; ++i) lj[i] -= ljk * lk[i];
     }
   }
   return true;
@@ -234,16 +243,21 @@ bool Solver<NMax, MEqMax, MInMax>::factorize() noexcept {
 template <int NMax, int MEqMax, int MInMax>
 void Solver<NMax, MEqMax, MInMax>::resetJ() noexcept {
   const int n = n_;
-  // J = L^-T (upper triangular): column k solves L' y = e_k.
+  // Y = L^-1 (lower) by column-oriented forward substitution (contiguous
+  // axpys, vectorised), then J = L^-T = Y' (upper triangular).
   J_.setZero(n, n);
   for (int k = 0; k < n; ++k) {
-    J_(k, k) = 1.0 / L_(k, k);
-    for (int i = k - 1; i >= 0; --i) {
-      const int len = k - i;
-      const double s = L_.col(i).segment(i + 1, len).dot(J_.col(k).segment(i + 1, len));
-      J_(i, k) = -s / L_(i, i);
+    double* __restrict__ y = J_.col(k).data();
+    y[k] = 1.0;
+    for (int j = k; j < n; ++j) {
+      const double yj = y[j] / L_(j, j);
+      y[j] = yj;
+      if (yj == 0.0) continue;
+      const double* __restrict__ lj = L_.col(j).data();
+      for (int i = j + 1; i < n; ++i) y[i] -= yj * lj[i];
     }
   }
+  J_.transposeInPlace();
   normJ_ = J_.norm();
   q_ = 0;
   for (int i = 0; i < min_; ++i) row_state_[i] = 0;
@@ -265,9 +279,12 @@ void Solver<NMax, MEqMax, MInMax>::addConstraint(int row, signed char type, doub
       v_[0] -= alpha;
       const double beta = 1.0 / (nrm * (nrm + std::abs(d0)));
       z_.noalias() = J_.middleCols(q, m2) * v_.head(m2);
+      const double* __restrict__ zz = z_.data();
       for (int k = 0; k < m2; ++k) {
         const double c = beta * v_[k];
-        if (c != 0.0) J_.col(q + k) -= c * z_;
+        if (c == 0.0) continue;
+        double* __restrict__ jc = J_.col(q + k).data();
+        for (int i = 0; i < n; ++i) jc[i] -= c * zz[i];
       }
       e_.segment(q, m2) -= (beta * v_.head(m2).dot(e_.segment(q, m2))) * v_.head(m2);
     }
