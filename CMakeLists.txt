@@ -17,6 +17,7 @@ option(QUADCTL_BUILD_SIMBODY_DEMO "Build the Simbody A1 demo" ${QUADCTL_IS_TOP_L
 option(QUADCTL_WERROR "Treat warnings as errors" OFF)
 option(QUADCTL_SANITIZE "Build tests with -fsanitize=address,undefined" OFF)
 option(QUADCTL_FUZZ "Build the libFuzzer URDF target (needs clang)" OFF)
+option(QUADCTL_HEADER_CHECK "Compile every header on its own and check the layering" ${QUADCTL_IS_TOP_LEVEL})
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

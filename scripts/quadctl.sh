@@ -47,9 +47,9 @@ test_all() {
   echo "== all tests"
   (cd "$build/release" && ctest --output-on-failure -j"$jobs")
   echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
-  cmake -S "$here" -B "$build/asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQUADCTL_WERROR=ON \
+  cmake -S "$here" -B "$build/asan" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DQUADCTL_WERROR=ON \
         -DQUADCTL_SANITIZE=ON -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_BUILD_EXAMPLES=OFF \
-        -DQUADCTL_BUILD_SIMBODY_DEMO=OFF
+        -DQUADCTL_BUILD_SIMBODY_DEMO=OFF -DQUADCTL_HEADER_CHECK=OFF
   cmake --build "$build/asan" -j"$jobs"
   (cd "$build/asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
      ctest --output-on-failure -j"$jobs" -E '^(consumer|headers):')
