@@ -4,6 +4,7 @@
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
 //               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
+//               [--preset {default,table2,table1,weighted}]
 //
 // Each scenario writes DIR/log.csv, DIR/metrics.json and (unless --no-plots)
 // PNG plots made by plot.py; with `all`, DIR/<scenario>/ for each and a
@@ -42,7 +43,8 @@ void usage() {
                "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,planner-jt,stand,limp}]\n"
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
-               "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n");
+               "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n"
+               "                   [--preset {default,table2,table1,weighted}] (quadctl controller)\n");
 }
 
 bool makeDir(const std::string& d) {
@@ -64,12 +66,18 @@ std::string fmt(double x, const char* f = "%.3f") {
   return b;
 }
 
-std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model) {
+std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model,
+                                                   const std::string& preset) {
   if (name == "stand") return std::make_unique<StandController<A1>>(model);
   if (name == "planner-jt") return std::make_unique<PlannerJtController<A1>>(model);
   if (name == "limp") return std::make_unique<StandController<A1>>(model, StandController<A1>::limp());
 #ifdef QUADCTL_SIM_WITH_CONTROLLER
-  if (name == "quadctl") return std::make_unique<QuadctlController<A1>>(model);
+  if (name == "quadctl") {
+    QuadctlController<A1>::Config cfg;
+    if (!QuadctlController<A1>::presetConfig(model, preset, cfg)) return nullptr;
+    return std::make_unique<QuadctlController<A1>>(model, cfg,
+                                                   "quadctl::control::Controller (preset " + preset + ")");
+  }
 #endif
   return nullptr;
 }
@@ -77,7 +85,7 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario, out, controller_name;
+  std::string scenario, out, controller_name, preset = "default";
   RunOptions opt;
   bool plots = true;
   for (int i = 1; i < argc; ++i) {
@@ -96,10 +104,12 @@ int main(int argc, char** argv) {
     else if (a == "--noise") opt.noise = true;
     else if (a == "--mu") opt.sim.setFriction(std::atof(next().c_str()));
     else if (a == "--controller") controller_name = next();
+    else if (a == "--preset") preset = next();
     else if (a == "--settle") opt.settle = std::atof(next().c_str());
     else if (a == "--log-every") opt.log_every = std::atoi(next().c_str());
     else if (a == "--hold-qdes") opt.sim.advance_q_des = false;
     else if (a == "--seed") opt.seed = static_cast<unsigned>(std::atoi(next().c_str()));
+    else if (a == "--cpodes-order") opt.sim.cpodes_order_limit = std::atoi(next().c_str());
     else if (a == "--fixed-step") opt.sim.fixed_step = std::atof(next().c_str());
     else if (a == "--accuracy") opt.sim.accuracy = std::atof(next().c_str());
     else if (a == "--quiet") opt.verbose = false;
@@ -158,9 +168,10 @@ int main(int argc, char** argv) {
         usage();
         return 2;
       }
-      auto ctrl = makeController(controller_name, model);
+      auto ctrl = makeController(controller_name, model, preset);
       if (!ctrl) {
-        std::fprintf(stderr, "controller '%s' is not available in this build\n", controller_name.c_str());
+        std::fprintf(stderr, "controller '%s' (preset '%s') is not available in this build\n", controller_name.c_str(),
+                     preset.c_str());
         return 2;
       }
       const std::string dir = names.size() > 1 ? out + "/" + n : out;

@@ -1,31 +1,33 @@
 # Simulation tests (Simbody).  Added by tests/CMakeLists.txt only when
 # Simbody and quadctl::urdf are found and the Simbody demo is built.
 #
-# 1. test_sim_harness (doctest): the harness itself.
-# 2. One CTest per scenario: quadctl_sim --no-plots into the build dir; the
-#    program exits 0 only if metrics.json has pass = true, i.e. no fall and
-#    every target of issue 6 met (thresholds in scenarios.hpp, not loosened
-#    here).  A fall always fails (exit code 1).
+# 1. test_sim_harness (doctest): the harness itself (standing, saturation,
+#    q_des hold, push impulse, contact sensing, fall detection).
+# 2. CTest runs of quadctl_sim --no-plots into the build dir, checked by
+#    check_run.cmake: a scenario passes only with exit code 0 and
+#    metrics.json "pass": true, "fell": false, i.e. no fall and every target
+#    of issue 6 met (thresholds in scenarios.hpp, not loosened here).
+#    The scenarios run at full length (about 1.5 min in all on 2 cores).
 quadctl_add_test(test_sim_harness test_sim_harness.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp
   LIBS quadctl::urdf SIMBODY)
 target_include_directories(test_sim_harness PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 
-set(_out ${CMAKE_CURRENT_BINARY_DIR})
-# The fall detector must catch a collapsing robot: the run has to fail.
-add_test(NAME sim_fall_is_a_failure
-  COMMAND quadctl_sim --scenario stand --controller limp --no-plots --out ${_out}/limp)
-set_tests_properties(sim_fall_is_a_failure PROPERTIES WILL_FAIL TRUE TIMEOUT 120 LABELS sim)
+function(quadctl_sim_test name expect)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:quadctl_sim> "-DARGS=${ARGN}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name}
+            -DEXPECT=${expect} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS sim)
+endfunction()
 
-add_test(NAME sim_stand_fallback
-  COMMAND quadctl_sim --scenario stand --controller stand --no-plots --out ${_out}/stand)
-set_tests_properties(sim_stand_fallback PROPERTIES TIMEOUT 120 LABELS sim)
+# A collapsing robot must be detected as a fall, and a fall must fail the run.
+quadctl_sim_test(sim_fall_is_a_failure fall --scenario;stand;--controller;limp;--no-plots)
+# The fallback controller stands 5 s, contact forces summing to m g within 2 %.
+quadctl_sim_test(sim_stand_fallback pass --scenario;stand;--controller;stand;--no-plots)
 
-# The paper's experiments, with quadctl's Controller (only when it is built in).
+# The paper's experiments, with quadctl's Controller (when it is built in).
 if(EXISTS ${PROJECT_SOURCE_DIR}/include/quadctl/control/controller.hpp
    AND EXISTS ${PROJECT_SOURCE_DIR}/simbody_demo/include/quadctl_sim/quadctl_controller.hpp)
   foreach(sc twist turn gaits push)
-    add_test(NAME sim_${sc}
-      COMMAND quadctl_sim --scenario ${sc} --controller quadctl --no-plots --log-every 5 --out ${_out}/${sc})
-    set_tests_properties(sim_${sc} PROPERTIES TIMEOUT 300 LABELS sim)
+    quadctl_sim_test(sim_${sc} pass --scenario;${sc};--controller;quadctl;--no-plots;--log-every;5)
   endforeach()
 endif()

@@ -27,6 +27,31 @@ class QuadctlController : public ControllerBase<ModelT> {
   QuadctlController(const ModelT& model, const Config& cfg, std::string label)
       : ctl_(model, cfg), label_(std::move(label)) {}
 
+  /// Named configurations (presets) for comparisons from the command line:
+  ///   default   makeControllerConfig(model): tuned planner gains, strict hierarchy, Table 3
+  ///   table2    the paper's Table 2 planner PD gains (PdGains::table2())
+  ///   table1    the paper's Table 1 SRB inertia instead of the composite one
+  ///   weighted  one weighted QP instead of the strict hierarchy
+  /// Returns false for an unknown name.
+  static bool presetConfig(const ModelT& model, const std::string& preset, Config& cfg) {
+    cfg = quadctl::control::makeControllerConfig(model);
+    if (preset == "default") return true;
+    if (preset == "table2") {
+      cfg.planner.force.gains = quadctl::planner::PdGains::table2();
+      return true;
+    }
+    if (preset == "table1") {
+      cfg.srb_inertia = quadctl::control::SrbInertiaSource::Table1;
+      quadctl::control::configureFromModel(model, cfg);
+      return true;
+    }
+    if (preset == "weighted") {
+      cfg.wbc.mode = quadctl::wbc::WbcMode::Weighted;
+      return true;
+    }
+    return false;
+  }
+
   Ctl& controller() { return ctl_; }
   std::string name() const override { return label_; }
   JV nominalJoints() const override { return ctl_.config().q_nominal; }

@@ -75,6 +75,7 @@ struct SimConfig {
   ContactParams contact;
   IntegratorType integrator = IntegratorType::CPodes;
   double accuracy = 1e-3;
+  int cpodes_order_limit = 0;    ///< CPodes BDF order limit (0: its default, 5)
   double fixed_step = 5e-4;      ///< s, SemiExplicitEuler2 only
   double control_dt = 0.002;     ///< s, controller period (500 Hz)
   bool advance_q_des = true;     ///< q_des advanced by v_des over the hold
@@ -83,6 +84,13 @@ struct SimConfig {
   double fall_height = 0.15;     ///< m, trunk origin height
   double fall_tilt = 1.0;        ///< rad, |roll| or |pitch|
   FallGeometry fall_geometry;
+
+  /// Contact defaults: ContactParams' (the notes' stiffness 2e7 Pa, mu 0.9 /
+  /// 0.8, vt 0.01 m/s) except the Hunt-Crossley dissipation, 2 s/m instead of
+  /// 0.5: a coefficient of restitution of about 0.3 at a 0.5 m/s touch-down
+  /// (rubber foot) instead of 0.8, and about 30 % fewer integrator
+  /// evaluations while trotting (docs/simulation.md).
+  SimConfig() { contact.dissipation = 2.0; }
 
   /// mu_static = mu, mu_dynamic = 0.9 mu (the notes' 0.9 / 0.8 ratio).
   void setFriction(double mu) {
@@ -166,7 +174,11 @@ class Simulation {
     push_->setForce(quadctl::Vec3::Zero());
     switch (cfg_.integrator) {
       case IntegratorType::CPodes:
-        integ_ = std::make_unique<SimTK::CPodesIntegrator>(robot_->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+        {
+          auto cp = std::make_unique<SimTK::CPodesIntegrator>(robot_->system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+          if (cfg_.cpodes_order_limit > 0) cp->setOrderLimit(cfg_.cpodes_order_limit);
+          integ_ = std::move(cp);
+        }
         integ_->setAccuracy(cfg_.accuracy);
         break;
       case IntegratorType::CPodesFunctional:
