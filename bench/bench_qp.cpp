@@ -124,8 +124,8 @@ void wbcLevel(const WbcModel& m, double t, WbcSolver::ProblemType& p) {
   for (int i = 0; i < 12; ++i) p.b[6 + i] = -0.5 * std::sin(t + i);
   // objective: base acceleration + CoM tracking, small regularisation
   Eigen::Matrix<double, 6, 1> ades;
-  ades << 3.0 * std::sin(0.8 * t), 3.0 * std::cos(0.6 * t), 1.0 * std::sin(t), 2.0 * std::sin(1.1 * t),
-      2.0 * std::cos(0.9 * t), 1.0 * std::sin(0.5 * t);
+  ades << 9.0 * std::sin(0.8 * t), 9.0 * std::cos(0.6 * t), 3.0 * std::sin(t), 6.0 * std::sin(1.1 * t),
+      6.0 * std::cos(0.9 * t), 3.0 * std::sin(0.5 * t);
   const Eigen::Vector3d cdes(2.5 * std::cos(0.7 * t), 2.5 * std::sin(0.4 * t), 0.5);
   p.H.setZero();
   p.H.topLeftCorner(6, 6).diagonal().setConstant(10.0);
@@ -136,7 +136,7 @@ void wbcLevel(const WbcModel& m, double t, WbcSolver::ProblemType& p) {
   p.g.head(6) = -10.0 * ades;
   p.g.head(nq) -= 5.0 * m.Jcom.transpose() * cdes;
   // rows 0..11: torque limits |M_j qdd + h_j - Jc_j' f| <= tau_max (dense)
-  const double tmax = 25.0;
+  const double tmax = 12.0;
   p.C.block(0, 0, 12, nq) = m.M.bottomRows<12>();
   p.C.block(0, nq, 12, 12) = -Jc.rightCols<12>().transpose();
   for (int i = 0; i < 12; ++i) {

@@ -543,15 +543,16 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
   }
   ftol_ = settings.feasibility_tol;
   dep_tol_ = settings.dependency_tol;
-  rowscale_.resize(min_);
-  rowinv_.resize(min_);
-  for (int i = 0; i < min_; ++i) {
-    rowscale_[i] = p.C.row(i).template lpNorm<1>();
-    const double nn = p.C.row(i).norm();
-    rowinv_[i] = nn > 0.0 ? 1.0 / nn : 1.0;
+  // row norms column by column (C is column-major)
+  rowscale_.setZero(min_);
+  rowinv_.setZero(min_);
+  for (int j = 0; j < n_ && min_ > 0; ++j) {
+    rowscale_.array() += p.C.col(j).array().abs();
+    rowinv_.array() += p.C.col(j).array().square();
   }
-  eqscale_.resize(meq_);
-  for (int i = 0; i < meq_; ++i) eqscale_[i] = p.A.row(i).template lpNorm<1>();
+  for (int i = 0; i < min_; ++i) rowinv_[i] = rowinv_[i] > 0.0 ? 1.0 / std::sqrt(rowinv_[i]) : 1.0;
+  eqscale_.setZero(meq_);
+  for (int j = 0; j < n_ && meq_ > 0; ++j) eqscale_.array() += p.A.col(j).array().abs();
   max_iter_ = settings.max_iterations > 0 ? settings.max_iterations : 3 * (n_ + meq_ + min_) + 10;
   iter_ = 0;
 
