@@ -106,6 +106,7 @@ TEST_CASE("contact forces: random states always give forces in the pyramid, zero
     for (auto& s : stance) s = u(rng) > -0.3;
     const auto& r = cf.compute(m, d, stance, kDt);
     qp_ok += r.source == ForceSource::Qp;
+    if (r.source == ForceSource::Qp) CHECK(r.projection < 1e-6);  // the QP itself met the constraints
     limited += r.limits_active;
     for (int i = 0; i < 4; ++i) {
       if (stance[i]) {

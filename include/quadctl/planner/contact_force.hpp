@@ -53,20 +53,26 @@ struct PdGains {
   Vec6 kp = Vec6::Zero();
   Vec6 kd = Vec6::Zero();
 
-  /// The paper's Table 2. On the SRB alone (no WBC feedback on top) it does
-  /// not stabilise: roll/pitch damping 0.05 1/s gives zeta ~ 0.006, and the
-  /// z loop (420, 10) has zeta 0.24; the position loop is velocity-only.
+  /// The paper's Table 2. There the WBC's own CoM and orientation tasks
+  /// (eq. 46) close the loop and these forces are only a regularisation
+  /// target; alone they are weak: roll/pitch Kd = 0.05 1/s is zeta ~ 0.006,
+  /// z (420, 10) is zeta 0.24, x/y Kp = 1 is nearly velocity-only. On the
+  /// exact SRB loop they still balance, but with a 10 ms force lag, +-10 %
+  /// leg force gain errors and +10 % mass / +30 % inertia (tests/planner
+  /// rig), walking at 0.5 m/s tilts the body 0.47 rad (tuned: 0.008), and
+  /// 6 s after a 0.6 m/s lateral kick while trotting it is still 0.13 m off
+  /// (tuned: 0.002 m).
   static PdGains table2() {
     PdGains g;
     g.kp << 1, 1, 420, 20, 10, 1;
     g.kd << 30, 30, 10, 0.05, 0.05, 15;
     return g;
   }
-  /// Defaults, tuned on the closed-loop SRB tests (tests/planner): every
-  /// axis critically damped or close. x/y: Kp 30, Kd 12 (position is held
-  /// after a kick; the foothold heuristic does the rest); z: Kp 400, Kd 40
-  /// (stiff height, zeta 1); roll/pitch: Kp 300, Kd 35 (zeta ~ 1, the body
-  /// inertia is small so these cost little force); yaw: Kp 100, Kd 20.
+  /// Defaults, tuned on that closed-loop rig: every axis near critical
+  /// damping. x/y Kp 30, Kd 12 (zeta 1.1: returns after a kick, the
+  /// foothold heuristic does the stepping); z Kp 400, Kd 40 (zeta 1, the
+  /// Table 2 stiffness); roll/pitch Kp 300, Kd 35 (zeta 1; the body inertia
+  /// is small, so stiff attitude costs little force); yaw Kp 100, Kd 20.
   static PdGains tuned() {
     PdGains g;
     g.kp << 30, 30, 400, 300, 300, 100;
@@ -95,9 +101,13 @@ inline const char* forceSourceName(ForceSource s) {
 struct ContactForceParams {
   SrbInertia body = SrbInertia::table1();
   PdGains gains = PdGains::tuned();
-  /// Q of eq. 28 on (x, y, z, roll, pitch, yaw) accelerations, heading frame.
+  /// Q of eq. 28 on (x, y, z, roll, pitch, yaw) accelerations, heading
+  /// frame: height and attitude first, then horizontal and yaw.
   Vec6 Q = (Vec6() << 1.0, 1.0, 5.0, 5.0, 5.0, 1.0).finished();
-  double R = 1e-5;      ///< force regularisation, 1/N^2 scale relative to Q
+  /// R of eq. 28 (per force component, 1/N^2 against Q's (m/s^2)^-2): small
+  /// enough to cost < 0.1 % of m g in tracking, large enough to fix the
+  /// internal forces the wrench leaves free and keep H well conditioned.
+  double R = 1e-5;
   double mu = 0.6;      ///< friction coefficient of the pyramid
   double f_min = 2.0;   ///< N, stance normal force lower bound (keeps contacts loaded)
   double f_max = 150.0; ///< N, per foot
@@ -112,6 +122,7 @@ struct ContactForceResult {
   qp::Status qp_status = qp::Status::Optimal;  ///< of the last solve (meaningless for NoContact)
   int qp_iterations = 0;
   bool limits_active = false;  ///< a pyramid or normal-force bound is active (request not fully met)
+  double projection = 0.0;     ///< N, largest change the final projection made to the QP forces (round-off)
   Vec6 acc_des = Vec6::Zero();       ///< eq. 27 target [pdd; wdot], world
   Vec6 acc_achieved = Vec6::Zero();  ///< M f + gbar with the returned forces (gravity only in flight)
   bool fallback() const { return source == ForceSource::FallbackLastGood || source == ForceSource::FallbackStatic; }
@@ -186,8 +197,13 @@ class ContactForcePlanner {
     } else {
       fallback(stance, ns);
     }
-    for (int i = 0; i < Legs; ++i)
-      if (stance[i]) out.force[i] = clip(out.force[i]);
+    out.projection = 0.0;
+    for (int i = 0; i < Legs; ++i) {
+      if (!stance[i]) continue;
+      const Vec3 c = clip(out.force[i]);
+      if (ok) out.projection = std::max(out.projection, (c - out.force[i]).cwiseAbs().maxCoeff());
+      out.force[i] = c;
+    }
     if (ok) {
       last_good_ = out.force;
       last_stance_ = stance;

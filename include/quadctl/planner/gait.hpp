@@ -12,16 +12,25 @@
 //     duration T_sw fixed at lift-off; its phase grows by exactly dt/T_sw per
 //     tick until touch-down. Gait switches never cut it short or restart it.
 //   * a stance leg lifts off only when its reference is in the first
-//     `liftoff_window` fraction of a swing (late lift-off is a shortened
-//     swing-timing lag, never a jump into mid-swing), it has been down at
+//     `liftoff_window` fraction of a swing (a late lift-off lags the
+//     reference a little; it never jumps into mid-swing), it has been down at
 //     least `min_stance_time`, and lifting keeps at least
 //     Gait::min_stance_legs feet down. Otherwise it waits (its stance is
 //     lengthened) for the next reference lift-off.
+//   * a switch waits, with no new lift-offs, until at least the new gait's
+//     min_stance_legs feet are down (trot -> static-walk waits for the
+//     swinging pair to land), so each gait's support guarantee also holds
+//     right after a switch;
 //   * on a switch the new gait clock is chosen to agree with the legs: if a
 //     leg swings, the new reference puts that leg at the same swing phase; if
 //     none swings, the leg that has been down longest lifts first.
 // Stance phase is elapsed / (elapsed + time to the next reference lift-off),
 // so it may be re-timed by a switch (allowed: the foot is on the ground).
+//
+// Auto selection (GaitSchedulerParams): static-walk below 0.15 m/s,
+// trot-walk to 0.45, trot to 0.9, trot-run above, each boundary with a
+// +-0.03 m/s hysteresis band and a 0.3 s minimum dwell; stand after 0.5 s
+// below 0.02 m/s, start again above 0.05 m/s.
 #include <array>
 #include <cmath>
 #include <limits>
@@ -79,6 +88,8 @@ Gait<Legs> stand() {
 }
 /// One leg at a time in the lateral sequence RL, FL, RR, FR; D = 0.8 leaves
 /// four-foot phases of 0.05 T between swings, so >= 3 feet are always down.
+/// (The body reference does not shift the CoM over the support triangle --
+/// the paper has no such step; the force QP balances the 3-foot phases.)
 template <int Legs = 4>
 Gait<Legs> staticWalk() {
   static_assert(Legs == 4, "gait presets are for quadrupeds (FL, FR, RL, RR)");
