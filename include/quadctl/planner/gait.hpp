@@ -31,6 +31,7 @@
 // trot-walk to 0.45, trot to 0.9, trot-run above, each boundary with a
 // +-0.03 m/s hysteresis band and a 0.3 s minimum dwell; stand after 0.5 s
 // below 0.02 m/s, start again above 0.05 m/s.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
