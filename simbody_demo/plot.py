@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots of a quadctl_sim run, like the paper's figures.
 
-    /usr/bin/python3 plot.py --dir DIR [--scenario NAME]
+    /usr/bin/python3 plot.py --dir DIR [--scenario NAME] [--dpi N]
 
 Reads DIR/log.csv and DIR/metrics.json and writes PNGs into DIR:
   twist: fig8_twist.png        orientation and body angular velocity, per axis (Fig. 8)
@@ -72,9 +72,12 @@ def title(fig, metrics, extra=""):
                                      ", FELL" if metrics["fell"] else "", extra), fontsize=10)
 
 
+DPI = 90
+
+
 def save(fig, d, name):
     p = os.path.join(d, name)
-    fig.savefig(p, dpi=90)
+    fig.savefig(p, dpi=DPI)
     plt.close(fig)
     print("  wrote", p)
 
@@ -270,7 +273,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dir", required=True)
     ap.add_argument("--scenario", default=None)
+    ap.add_argument("--dpi", type=int, default=90)
     a = ap.parse_args()
+    global DPI
+    DPI = a.dpi
     log, metrics = load(a.dir)
     sc = a.scenario or metrics["scenario"]
     L = window(log, -0.2)

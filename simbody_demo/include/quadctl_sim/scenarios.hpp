@@ -554,12 +554,18 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   for (size_t i = 0; i < stages.size() && i < static_cast<size_t>(kMaxStages); ++i)
     M["stage_" + stages[i] + "_mean_ms"] = 1e3 * stage_sum[i] / nw;
   if (!pushes.empty()) {
+    // A kick whose return window ends after a run shortened by --duration is
+    // not evaluated; in a full run every kick is (NaN, e.g. after a fall, fails).
     double rd = 0, rt = 0;
+    int evaluated = 0;
     for (size_t i = 0; i < pushes.size(); ++i) {
+      if (pushes[i].start + sc.return_window > opt.settle + duration + 1e-9) continue;
+      ++evaluated;
       rd = std::max(rd, std::isnan(dist_at_return[i]) ? INFINITY : dist_at_return[i]);
       rt = std::max(rt, std::isnan(last_far[i]) ? 0.0 : last_far[i]);
     }
-    M["return_distance_m"] = rd;
+    M["return_distance_m"] = evaluated ? rd : NAN;
+    M["pushes_evaluated"] = evaluated;
     M["return_time_s"] = rt;
     M["push_impulse_Ns"] = impulse_min;
     M["pushes"] = static_cast<double>(pushes.size());
@@ -599,7 +605,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   } else if (sc.name == "push") {
     std::snprintf(buf, sizeof buf, "return distance %.3f <= %.2f m within %.0f s", M["return_distance_m"],
                   sc.max_return_distance, sc.return_window);
-    need(M["return_distance_m"] <= sc.max_return_distance, buf);
+    if (full || M["pushes_evaluated"] > 0) need(M["return_distance_m"] <= sc.max_return_distance, buf);
     std::snprintf(buf, sizeof buf, "impulse %.2f >= %.1f N s", impulse_min, sc.min_impulse);
     need(impulse_min >= sc.min_impulse - 1e-9, buf);
   } else if (sc.name == "stand") {
@@ -620,7 +626,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
     j.strList("failures", res.failures);
     j.strList("gaits_seen", res.gaits_seen);
     for (const auto& kv : M) {
-      if (kv.first == "ticks" || kv.first == "qp_failures" || kv.first == "pushes" || kv.first == "safe_mode_ticks" ||
+      if (kv.first == "ticks" || kv.first == "qp_failures" || kv.first == "pushes" || kv.first == "pushes_evaluated" || kv.first == "safe_mode_ticks" ||
           kv.first == "non_finite_commands")
         j.integer(kv.first, static_cast<long>(kv.second));
       else
