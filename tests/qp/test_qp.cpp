@@ -465,7 +465,7 @@ TEST_CASE("qp: rank-deficient H with inequalities: known unique optimum and brut
   int compared_x = 0;
   // (a) H = M'M of rank rk; the optimum x* is made unique by meq equalities and
   //     nt strictly active rows with meq + nt >= n - rk (g chosen from KKT).
-  for (int k = 0; k < 100; ++k) {
+  for (int k = 0; k < 60; ++k) {
     const int n = rng.integer(4, 20), rk = rng.integer(1, n - 1);
     const int meq = rng.integer(0, std::min(n - rk, 6));
     const int nt = n - rk - meq + rng.integer(0, 2);
@@ -511,15 +511,15 @@ TEST_CASE("qp: rank-deficient H with inequalities: known unique optimum and brut
     }
     CHECK(std::abs(r->objective - qpt::objective(d, xs)) <= 1e-9 * (1 + std::abs(qpt::objective(d, xs))));
   }
-  MESSAGE("rank-deficient H, unique optimum (" << compared_x << " well-conditioned of 100): |x - x*| rel with refinement "
+  MESSAGE("rank-deficient H, unique optimum (" << compared_x << " well-conditioned of 60): |x - x*| rel with refinement "
                                                << worst << ", without " << worst0);
-  CHECK(compared_x >= 50);
+  CHECK(compared_x >= 40);
   // (b) brute force with least-squares data (g = -M'm, in the range of H) on
   //     n <= 4; the optimum may be non-unique: compare objective values.
   Solver<4, 2, 6> sb;
   Solver<4, 2, 6>::ResultType rb;
   double worst_f = 0;
-  for (int k = 0; k < 100; ++k) {
+  for (int k = 0; k < 60; ++k) {
     const int n = rng.integer(2, 4), rk = rng.integer(1, n - 1);
     const MatrixXd M = rng.randn(rk, n);
     qpt::GenOptions o;

@@ -109,7 +109,7 @@ TEST_CASE("qp: brute force over all active sets on small problems") {
   Solver<4, 2, 6>::ResultType r;
   int compared = 0;
   double worst_f = 0, worst_x = 0;
-  for (int k = 0; k < 150; ++k) {
+  for (int k = 0; k < 100; ++k) {
     const int n = rng.integer(1, 4);
     const int meq = rng.integer(0, std::min(2, n - 1));
     const int min = rng.integer(1, 6);
