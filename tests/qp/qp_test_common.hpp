@@ -182,9 +182,7 @@ inline bool bruteForce(const Dyn& d, VectorXd& xbest, double& fbest) {
       rows.push_back(i);
       sides.push_back(s);
     }
-    // An optimum lies on a face spanned by <= n independent active
-    // constraints, so larger working sets need not be enumerated.
-    if (skip || meq + static_cast<int>(rows.size()) > std::max(n, meq)) continue;
+    if (skip) continue;
     const int k = meq + static_cast<int>(rows.size());
     MatrixXd K = MatrixXd::Zero(n + k, n + k);
     VectorXd rhs = VectorXd::Zero(n + k);
