@@ -4,7 +4,7 @@
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
 //               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
-//               [--preset {default,table2,table1,weighted}]
+//               [--preset {default,table2,table1,weighted}] [--ctrl-mu MU]
 //
 // Each scenario writes DIR/log.csv, DIR/metrics.json and (unless --no-plots)
 // PNG plots made by plot.py; with `all`, DIR/<scenario>/ for each and a
@@ -44,7 +44,7 @@ void usage() {
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
                "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n"
-               "                   [--preset {default,table2,table1,weighted}] (quadctl controller)\n");
+               "                   [--preset {default,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n");
 }
 
 bool makeDir(const std::string& d) {
@@ -67,16 +67,17 @@ std::string fmt(double x, const char* f = "%.3f") {
 }
 
 std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model,
-                                                   const std::string& preset) {
+                                                   const std::string& preset, double ctrl_mu) {
   if (name == "stand") return std::make_unique<StandController<A1>>(model);
   if (name == "planner-jt") return std::make_unique<PlannerJtController<A1>>(model);
   if (name == "limp") return std::make_unique<StandController<A1>>(model, StandController<A1>::limp());
 #ifdef QUADCTL_SIM_WITH_CONTROLLER
   if (name == "quadctl") {
     QuadctlController<A1>::Config cfg;
-    if (!QuadctlController<A1>::presetConfig(model, preset, cfg)) return nullptr;
-    return std::make_unique<QuadctlController<A1>>(model, cfg,
-                                                   "quadctl::control::Controller (preset " + preset + ")");
+    if (!QuadctlController<A1>::presetConfig(model, preset, cfg, ctrl_mu)) return nullptr;
+    std::string label = "quadctl::control::Controller (preset " + preset;
+    if (ctrl_mu > 0) label += ", controller mu " + std::to_string(ctrl_mu);
+    return std::make_unique<QuadctlController<A1>>(model, cfg, label + ")");
   }
 #endif
   return nullptr;
@@ -86,6 +87,7 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
 
 int main(int argc, char** argv) {
   std::string scenario, out, controller_name, preset = "default";
+  double ctrl_mu = 0.0;
   RunOptions opt;
   bool plots = true;
   for (int i = 1; i < argc; ++i) {
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
     else if (a == "--mu") opt.sim.setFriction(std::atof(next().c_str()));
     else if (a == "--controller") controller_name = next();
     else if (a == "--preset") preset = next();
+    else if (a == "--ctrl-mu") ctrl_mu = std::atof(next().c_str());
     else if (a == "--settle") opt.settle = std::atof(next().c_str());
     else if (a == "--log-every") opt.log_every = std::atoi(next().c_str());
     else if (a == "--hold-qdes") opt.sim.advance_q_des = false;
@@ -168,7 +171,7 @@ int main(int argc, char** argv) {
         usage();
         return 2;
       }
-      auto ctrl = makeController(controller_name, model, preset);
+      auto ctrl = makeController(controller_name, model, preset, ctrl_mu);
       if (!ctrl) {
         std::fprintf(stderr, "controller '%s' (preset '%s') is not available in this build\n", controller_name.c_str(),
                      preset.c_str());

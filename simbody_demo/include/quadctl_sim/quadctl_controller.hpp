@@ -33,7 +33,21 @@ class QuadctlController : public ControllerBase<ModelT> {
   ///   table1    the paper's Table 1 SRB inertia instead of the composite one
   ///   weighted  one weighted QP instead of the strict hierarchy
   /// Returns false for an unknown name.
-  static bool presetConfig(const ModelT& model, const std::string& preset, Config& cfg) {
+  /// ctrl_mu > 0: the friction coefficient of the planner's and the WBC's
+  /// pyramids (default 0.6), e.g. 0.6 / sqrt(2) to inscribe the pyramid in the
+  /// simulator's friction cone.
+  static bool presetConfig(const ModelT& model, const std::string& preset, Config& cfg, double ctrl_mu = 0.0) {
+    if (!presetOnly(model, preset, cfg)) return false;
+    if (ctrl_mu > 0.0) {
+      cfg.planner.force.mu = ctrl_mu;
+      quadctl::control::configureFromModel(model, cfg);  // the WBC's mu follows the planner's
+      cfg.wbc.mu = ctrl_mu;
+    }
+    return true;
+  }
+
+ private:
+  static bool presetOnly(const ModelT& model, const std::string& preset, Config& cfg) {
     cfg = quadctl::control::makeControllerConfig(model);
     if (preset == "default") return true;
     if (preset == "table2") {
@@ -52,6 +66,7 @@ class QuadctlController : public ControllerBase<ModelT> {
     return false;
   }
 
+ public:
   Ctl& controller() { return ctl_; }
   std::string name() const override { return label_; }
   JV nominalJoints() const override { return ctl_.config().q_nominal; }
