@@ -11,3 +11,7 @@
 #include "quadctl/model/model.hpp"
 #include "quadctl/dynamics/dynamics.hpp"
 #include "quadctl/qp/qp.hpp"
+#include "quadctl/estimation/kinematic_inertial_estimator.hpp"
+#include "quadctl/planner/planner_all.hpp"
+#include "quadctl/wbc/whole_body_controller.hpp"
+#include "quadctl/control/controller.hpp"
