@@ -29,7 +29,7 @@ A1::ConfigVector standingQ(const Simulation<A1>& sim, const StandController<A1>&
 
 }  // namespace
 
-TEST_CASE("stand controller holds the A1 for 5 s; contact forces sum to m g within 2%") {
+TEST_CASE("stand controller holds the A1 for 5 s, contact forces sum to m g within 2%") {
   StandController<A1> ctrl(a1());
   RunOptions opt;
   opt.verbose = false;
