@@ -4,11 +4,27 @@ function(quadctl_add_bench name)
   target_link_libraries(${name} PRIVATE quadctl::quadctl benchmark::benchmark benchmark::benchmark_main)
   target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native)
 endfunction()
-foreach(f IN ITEMS qp dynamics planner)
+foreach(f IN ITEMS qp dynamics planner wbc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_${f}.cpp)
     quadctl_add_bench(bench_${f} bench_${f}.cpp)
   endif()
 endforeach()
 if(TARGET bench_dynamics)
   target_link_libraries(bench_dynamics PRIVATE quadctl::urdf)
+endif()
+# GCC 12 + -march=native (AVX-512) reports false maybe-uninitialized /
+# array-bounds warnings inside Eigen 3.4's packet code (avx512fintrin.h:
+# _mm512_extractf64x4_pd in the row-major GEMV kernel, 512-bit loads in
+# dead branches of run-time-sized 3-vector assignments); they are not in
+# quadctl code, so they are silenced for these targets only.
+set(QUADCTL_AVX512_FALSE_POSITIVES -Wno-maybe-uninitialized -Wno-array-bounds)
+if(TARGET bench_wbc)
+  target_link_libraries(bench_wbc PRIVATE quadctl::urdf)
+  target_compile_options(bench_wbc PRIVATE ${QUADCTL_AVX512_FALSE_POSITIVES})
+endif()
+# Deterministic replay of the full control tick (plain main, prints JSON).
+if(TARGET quadctl::urdf AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tick_replay.cpp)
+  add_executable(tick_replay tick_replay.cpp)
+  target_link_libraries(tick_replay PRIVATE quadctl::urdf)
+  target_compile_options(tick_replay PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native ${QUADCTL_AVX512_FALSE_POSITIVES})
 endif()

@@ -178,8 +178,9 @@ TEST_CASE("hierarchy: equality-only random hierarchies match the lexicographic s
 
 TEST_CASE("hierarchy: with inequalities (active, infeasible) it matches the lexicographic solve") {
   std::mt19937 rng(5);
-  HSolver h, h_plain;
+  HSolver h, h_plain, h_nomerge;
   h_plain.settings.defer_feasibility = false;
+  h_nomerge.settings.merge_levels = false;
   Lexicographic lex;
   double worst = 0.0, worst_plain = 0.0;
   int backtracks = 0, slack_levels = 0, qps = 0;
@@ -190,6 +191,9 @@ TEST_CASE("hierarchy: with inequalities (active, infeasible) it matches the lexi
     Vec z, zp;
     REQUIRE(h.solve(list.data(), static_cast<int>(list.size()), rh.n, z));
     REQUIRE(h_plain.solve(list.data(), static_cast<int>(list.size()), rh.n, zp));
+    Vec zn;
+    REQUIRE(h_nomerge.solve(list.data(), static_cast<int>(list.size()), rh.n, zn));
+    CHECK((DVec(zn) - DVec(z)).norm() < 1e-7 * std::max(1.0, DVec(z).norm()));
     DVec zr;
     std::vector<double> obj;
     REQUIRE(lex.solve(rh.levels, rh.n, zr, &obj));

@@ -80,6 +80,9 @@ struct HierarchySettings {
   /// false: no deferral, every level with inequalities below or at it is a QP
   /// (the plain scheme of eqs. 55-58; for comparison and tests).
   bool defer_feasibility = true;
+  /// Decompose consecutive deferred levels together when their stacked rows
+  /// have full row rank (exactly equivalent, see mergeEnd()).
+  bool merge_levels = true;
   qp::Settings qp = hierarchyQpSettings();
 };
 
@@ -169,6 +172,7 @@ class HierarchicalSolver {
     }
     zbar_.setZero(n);
     Z_[0].setIdentity(n, n);
+    identity_[0] = true;
     ncar_ = 0;
     nver_ = 0;
     last_qp_level_ = -1;
@@ -191,6 +195,13 @@ class HierarchicalSolver {
       snap_ncar_[p] = ncar_;
       snap_nver_[p] = nver_;
       snap_lastqp_[p] = last_qp_level_;
+      group_start_[p] = p;
+      int q = mergeEnd(p);
+      if (q > p && !runMerged(p, q)) q = p;
+      if (q > p) {
+        p = q + 1;
+        continue;
+      }
       const Step st = runLevel(p);
       if (st == Step::Backtrack) {
         const int j = backtrackLevel(p);
@@ -209,7 +220,8 @@ class HierarchicalSolver {
 
   const Report& report() const { return report_; }
   /// Number of levels of the last solve and the basis of the free directions
-  /// after level p (n x free_after), for tests and analysis.
+  /// after level p (n x free_after), for tests and analysis (for a level
+  /// inside a merged group, only the group's last level has its basis).
   int numLevels() const { return L_; }
   const BoundedMatrix<NZ, NZ>& basisAfter(int p) const { return Z_[p + 1]; }
 
@@ -267,6 +279,7 @@ class HierarchicalSolver {
       rep.status = LevelStatus::Skipped;
       rep.rank = 0;
       Z_[p + 1] = Z_[p];
+      identity_[p + 1] = identity_[p];
       rep.free_after = r;
       return Step::Ok;
     }
@@ -299,7 +312,13 @@ class HierarchicalSolver {
         gw_[row] = t.weight;
       }
     }
-    B_.noalias() = Az_ * Z_[p];
+    // While no level has had rank yet, Z is the identity (level 0 of Table 3):
+    // skip the products with it.
+    const bool identity = identity_[p];
+    if (identity)
+      B_ = Az_;
+    else
+      B_.noalias() = Az_ * Z_[p];
     rhs_ = bz_;
     rhs_.noalias() -= Az_ * zbar_;
     dec_.compute(B_, settings.rank_tolerance * std::max(scale, 1e-300));
@@ -307,16 +326,122 @@ class HierarchicalSolver {
 
     if (mode_[p] == Mode::Deferred) {
       dec_.solve(rhs_, u_);
-      zbar_.noalias() += Z_[p] * u_;
+      if (identity)
+        zbar_ += u_;
+      else
+        zbar_.noalias() += Z_[p] * u_;
       ncar_ = own0 + k;  // tentative, zero slack
       rep.status = LevelStatus::LeastSquares;
     } else {
       const Step st = solveLevelQp(p, own0, k, r);
       if (st != Step::Ok) return st;
     }
-    dec_.projectBasis(Z_[p], Z_[p + 1]);
+    if (dec_.nullity() == 0)
+      Z_[p + 1].resize(n_, 0);
+    else if (identity)
+      dec_.nullSpaceBasis(Z_[p + 1]);
+    else
+      dec_.projectBasis(Z_[p], Z_[p + 1]);
+    identity_[p + 1] = identity && dec_.rank() == 0;
     rep.free_after = static_cast<int>(Z_[p + 1].cols());
     return Step::Ok;
+  }
+
+  // ---- consecutive deferred levels in one decomposition ----------------------
+  // If the stacked equality rows of deferred levels p..q have full row rank
+  // on the current free directions, every one of those levels reaches zero
+  // residual and the sequential minimum-norm solutions and null spaces equal
+  // those of the stacked system: one pivoted QR instead of q - p + 1 (Table
+  // 3: dynamic consistency and contact motion, 6 + 3 nc rows on nv + 3 nc
+  // directions). Rank-deficient stacks fall back to level by level.
+  int mergeEnd(int p) const {
+    if (!settings.merge_levels || mode_[p] != Mode::Deferred) return p;
+    const int r = static_cast<int>(Z_[p].cols());
+    int m = levelRowsEq(p);
+    if (m == 0 || r == 0) return p;
+    int q = p;
+    while (q + 1 < L_ && mode_[q + 1] == Mode::Deferred) {
+      const int mn = levelRowsEq(q + 1);
+      if (mn == 0 || m + mn > r || m + mn > LevelEqMax) break;
+      m += mn;
+      ++q;
+    }
+    return q;
+  }
+
+  bool runMerged(int p, int q) {
+    const int r = static_cast<int>(Z_[p].cols());
+    int m = 0, k = 0;
+    for (int j = p; j <= q; ++j)
+      for (int i = begin_[j]; i < end_[j]; ++i) {
+        m += sorted_[i]->rowsEq();
+        k += sorted_[i]->rowsIn();
+      }
+    if (ncar_ + k > InTotalMax) return false;
+    Az_.resize(m, n_);
+    bz_.resize(m);
+    int row = 0;
+    double scale = 0.0;
+    for (int j = p; j <= q; ++j)
+      for (int i = begin_[j]; i < end_[j]; ++i) {
+        const TaskT& t = *sorted_[i];
+        const int mi = t.rowsEq();
+        if (mi == 0) continue;
+        Az_.middleRows(row, mi) = t.weight * t.A;
+        bz_.segment(row, mi) = t.weight * t.b;
+        row += mi;
+      }
+    for (int i = 0; i < m; ++i) scale = std::max(scale, Az_.row(i).norm());
+    const bool identity = identity_[p];
+    if (identity)
+      B_ = Az_;
+    else
+      B_.noalias() = Az_ * Z_[p];
+    dec_.compute(B_, settings.rank_tolerance * std::max(scale, 1e-300));
+    if (dec_.rank() < m) return false;  // not full row rank: level by level
+    rhs_ = bz_;
+    rhs_.noalias() -= Az_ * zbar_;
+    dec_.solve(rhs_, u_);
+    if (identity)
+      zbar_ += u_;
+    else
+      zbar_.noalias() += Z_[p] * u_;
+    // Own inequality rows of all merged levels: tentative, zero slack.
+    row = ncar_;
+    for (int j = p; j <= q; ++j)
+      for (int i = begin_[j]; i < end_[j]; ++i) {
+        const TaskT& t = *sorted_[i];
+        for (int jj = 0; jj < t.rowsIn(); ++jj, ++row) {
+          G_.row(row).head(n_) = t.C.row(jj);
+          glo_[row] = t.lower[jj];
+          ghi_[row] = t.upper[jj];
+          gw_[row] = t.weight;
+        }
+      }
+    ncar_ = row;
+    if (dec_.nullity() == 0)
+      Z_[q + 1].resize(n_, 0);
+    else if (identity)
+      dec_.nullSpaceBasis(Z_[q + 1]);
+    else
+      dec_.projectBasis(Z_[p], Z_[q + 1]);
+    identity_[q + 1] = false;
+    int free = r;
+    for (int j = p; j <= q; ++j) {
+      LevelReport& rep = report_.levels[j];
+      rep.priority = sorted_[begin_[j]]->priority;
+      rep.tasks = end_[j] - begin_[j];
+      rep.rows_eq = levelRowsEq(j);
+      rep.rows_in = 0;
+      for (int i = begin_[j]; i < end_[j]; ++i) rep.rows_in += sorted_[i]->rowsIn();
+      rep.free_before = free;
+      rep.rank = rep.rows_eq;
+      free -= rep.rows_eq;
+      rep.free_after = free;
+      rep.status = LevelStatus::LeastSquares;
+      group_start_[j] = p;
+    }
+    return true;
   }
 
   // QP of level p: hard first, slacks (eq. 56/57) when needed.
@@ -325,7 +450,10 @@ class HierarchicalSolver {
     const bool tentative_above = nver_ < own0;
     // Carried + own rows on u: GZ u within [lo - G zbar, hi - G zbar].
     const int nrows = own0 + k;
-    GZ_.noalias() = G_.topLeftCorner(nrows, n_) * Z_[p];
+    if (identity_[p])
+      GZ_ = G_.topLeftCorner(nrows, n_);
+    else
+      GZ_.noalias() = G_.topLeftCorner(nrows, n_) * Z_[p];
     Gz0_.noalias() = G_.topLeftCorner(nrows, n_) * zbar_;
     Hu_.noalias() = B_.transpose() * B_;
     gu_.noalias() = -(B_.transpose() * rhs_);
@@ -433,7 +561,10 @@ class HierarchicalSolver {
   // everything carried so far is now known feasible.
   void accept(int p, int own0, int k, int r) {
     (void)r;
-    zbar_.noalias() += Z_[p] * u_;
+    if (identity_[p])
+      zbar_ += u_;
+    else
+      zbar_.noalias() += Z_[p] * u_;
     for (int i = own0; i < own0 + k; ++i) {
       const double c = G_.row(i).head(n_).dot(zbar_);
       const double s = std::max(0.0, std::max(glo_[i] - c, c - ghi_[i]));
@@ -445,11 +576,15 @@ class HierarchicalSolver {
     last_qp_level_ = p;
   }
 
-  bool tentativeRowsHold() const {
+  bool tentativeRowsHold() {
     const double zi = std::max(1.0, zbar_.cwiseAbs().maxCoeff());
-    for (int i = nver_; i < ncar_; ++i) {
-      const double c = G_.row(i).head(n_).dot(zbar_);
+    const int k = ncar_ - nver_;
+    Gz0_.noalias() = G_.block(nver_, 0, k, n_) * zbar_;  // GEMV, vectorised
+    for (int j = 0; j < k; ++j) {
+      const int i = nver_ + j;
+      const double c = Gz0_[j];
       const double viol = std::max(glo_[i] - c, c - ghi_[i]);
+      if (viol <= 0.0) continue;
       const double tol = settings.feasibility_tolerance * std::max(1.0, G_.row(i).head(n_).template lpNorm<1>() * zi);
       if (viol > tol) return false;
     }
@@ -467,8 +602,11 @@ class HierarchicalSolver {
     // A QP level itself may be re-run only if it is q (handled by caller).
     return -1;
   }
-  int restore(int j) {
-    mode_[j] = Mode::Qp;
+  // Level j becomes a QP level; the solve resumes from the start of its
+  // group (snapshots exist only at group starts).
+  int restore(int level) {
+    mode_[level] = Mode::Qp;
+    const int j = group_start_[level];
     ++report_.backtracks;
     zbar_ = snap_zbar_[j];
     ncar_ = snap_ncar_[j];
@@ -519,8 +657,10 @@ class HierarchicalSolver {
   // state
   Vector zbar_;
   std::array<BoundedMatrix<NZ, NZ>, MaxTasks + 1> Z_;
+  std::array<bool, MaxTasks + 1> identity_{};  // Z_[p] is the identity
   std::array<Vector, MaxTasks> snap_zbar_;
   std::array<int, MaxTasks> snap_ncar_{}, snap_nver_{}, snap_lastqp_{};
+  std::array<int, MaxTasks> group_start_{};  // first level of the merged group of a level
   int ncar_ = 0, nver_ = 0, last_qp_level_ = -1;
   // carried inequality rows (z space) with frozen bounds
   BoundedMatrix<InTotalMax, NZ> G_ = BoundedMatrix<InTotalMax, NZ>::Zero(InTotalMax, NZ);

@@ -3,7 +3,8 @@
 // least-squares solution of one priority level's stacked rows B (m x r,
 // already expressed on the free directions of the higher levels, B = A_p Z).
 //
-// Method: Householder QR with column pivoting of B^T (Businger-Golub),
+// Method: Householder QR with column pivoting of B^T (Businger-Golub,
+// pivoted_qr.hpp),
 //   B^T P = Q R,   Q = H_0 H_1 ... (orthogonal, r x r),  |R_00| >= |R_11| >= ...
 // The rank k is the number of leading pivots |R_ii| above an absolute
 // tolerance (see below). Then, with H_0 ... H_{k-1} only (the reflectors
@@ -26,6 +27,12 @@
 // relative to the level's own row scale, so a block that is pure round-off
 // because its rows lie in the span of higher tasks is seen as rank 0).
 //
+// Tall blocks (m > r, e.g. Table 3's priority 2: 18 rows on 12 free
+// directions) are first decomposed directly, B P = Q R: when that shows full
+// column rank (the usual case) the null space is empty and the unique
+// least-squares u = P R^-1 Q^T rhs costs one QR instead of two; otherwise
+// the B^T route above is taken.
+//
 // Rank tolerance: pivot i counts iff |R_ii| > tol_abs, where the caller
 // passes tol_abs = rank_tolerance * scale, scale = the largest row norm of
 // the level's weighted rows BEFORE projection (|A_p Z| <= |A_p| since Z is
@@ -37,31 +44,32 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Householder>
-#include <Eigen/QR>
-
 #include "quadctl/math/bounded.hpp"
+#include "quadctl/wbc/pivoted_qr.hpp"
 
 namespace quadctl::wbc {
 
 template <int RowsMax, int ColsMax>
 class NullSpaceDecomposition {
  public:
-  using TransposedMatrix = BoundedMatrix<ColsMax, RowsMax>;  // B^T: r x m
-
-  NullSpaceDecomposition() : qr_(ColsMax, RowsMax), ls_(RowsMax, ColsMax) {}
-
   /// Decomposes B (m x r). tol_abs: absolute pivot threshold (see above).
   template <class Derived>
   void compute(const Eigen::MatrixBase<Derived>& B, double tol_abs) {
     m_ = static_cast<int>(B.rows());
     r_ = static_cast<int>(B.cols());
     rank_ = 0;
+    tall_full_rank_ = false;
     if (m_ == 0 || r_ == 0) return;
-    qr_.compute(B.transpose());
-    const int t = std::min(m_, r_);
-    const auto& R = qr_.matrixQR();
-    while (rank_ < t && std::abs(R(rank_, rank_)) > tol_abs) ++rank_;
+    if (m_ > r_) {
+      tall_.compute(B, tol_abs);
+      if (tall_.rank() == r_) {
+        tall_full_rank_ = true;
+        rank_ = r_;
+        return;
+      }
+    }
+    wide_.computeTransposed(B, tol_abs);
+    rank_ = wide_.rank();
   }
 
   int rows() const { return m_; }
@@ -74,14 +82,16 @@ class NullSpaceDecomposition {
   /// n <= ColsMax. Z_out may not alias Z.
   template <class ZIn, class ZOut>
   void projectBasis(const ZIn& Z, ZOut& Z_out) {
+    if (rank_ == r_) {
+      Z_out.resize(Z.rows(), 0);
+      return;
+    }
     if (rank_ == 0) {
       Z_out = Z;
       return;
     }
-    work_ = Z;  // n x r
-    auto Q = qr_.householderQ();
-    Q.setLength(rank_);
-    work_.applyOnTheRight(Q);  // Z H_0 ... H_{k-1}
+    work_ = Z;                        // n x r
+    wide_.applyQOnTheRight(work_);    // Z H_0 ... H_{k-1}
     Z_out = work_.rightCols(r_ - rank_);
   }
 
@@ -89,11 +99,9 @@ class NullSpaceDecomposition {
   template <class NOut>
   void nullSpaceBasis(NOut& N) const {
     N.setZero(r_, r_ - rank_);
+    if (rank_ == r_) return;
     N.bottomRows(r_ - rank_).setIdentity();
-    if (rank_ == 0) return;
-    auto Q = qr_.householderQ();
-    Q.setLength(rank_);
-    N.applyOnTheLeft(Q);
+    if (rank_ > 0) wide_.applyQ(N);
   }
 
   /// Minimum-norm least-squares solution u (r) of B u = rhs (m).
@@ -101,37 +109,57 @@ class NullSpaceDecomposition {
   void solve(const Rhs& rhs, Out& u) {
     u.setZero(r_);
     if (rank_ == 0) return;
-    const auto& R = qr_.matrixQR();
-    const auto& perm = qr_.colsPermutation().indices();
-    rhs_p_.resize(m_);
-    for (int j = 0; j < m_; ++j) rhs_p_[j] = rhs[perm[j]];  // P^T rhs
-    y_.resize(rank_);
+    if (tall_full_rank_) {
+      // B P = Q R, full column rank: u = P R^-1 (Q^T rhs)_{0:r}.
+      c_ = rhs;
+      tall_.applyQt(c_);
+      backSubstitute(tall_, r_, c_);
+      for (int i = 0; i < r_; ++i) u[tall_.perm(i)] = c_[i];
+      return;
+    }
+    // B^T P = Q R: R_k^T y = P^T rhs, u = Q [y; 0].
+    c_.resize(m_);
+    for (int j = 0; j < m_; ++j) c_[j] = rhs[wide_.perm(j)];
     if (rank_ == m_) {
-      // Consistent: R11^T y = P^T rhs exactly (R11 upper triangular, m x m).
-      y_ = rhs_p_;
-      R.topLeftCorner(rank_, rank_).template triangularView<Eigen::Upper>().transpose().solveInPlace(y_);
+      // Consistent (full row rank): forward substitution with R11^T.
+      for (int i = 0; i < rank_; ++i) {
+        double s = c_[i];
+        for (int j = 0; j < i; ++j) s -= wide_.R(j, i) * c_[j];
+        c_[i] = s / wide_.R(i, i);
+      }
+      u.head(rank_) = c_.head(rank_);
     } else {
-      // K = R_k^T (m x k), full column rank: least squares by Householder QR.
+      // K = R_k^T (m x k), full column rank: least squares by a second QR.
       K_.setZero(m_, rank_);
       for (int i = 0; i < rank_; ++i)
-        for (int j = i; j < m_; ++j) K_(j, i) = R(i, j);
-      ls_.compute(K_);
-      y_ = ls_.solve(rhs_p_);
+        for (int j = i; j < m_; ++j) K_(j, i) = wide_.R(i, j);
+      ls_.compute(K_, 0.0);
+      ls_.applyQt(c_);
+      const int kk = ls_.rank();
+      backSubstitute(ls_, kk, c_);
+      for (int i = 0; i < kk; ++i) u[ls_.perm(i)] = c_[i];
     }
-    u.head(rank_) = y_;
-    auto Q = qr_.householderQ();
-    Q.setLength(rank_);
-    u.applyOnTheLeft(Q);  // u = H_0 ... H_{k-1} [y; 0]
+    wide_.applyQ(u);  // u = H_0 ... H_{k-1} [y; 0]
   }
 
  private:
+  template <class QR, class V>
+  static void backSubstitute(const QR& qr, int k, V& c) {
+    for (int i = k - 1; i >= 0; --i) {
+      double s = c[i];
+      for (int j = i + 1; j < k; ++j) s -= qr.R(i, j) * c[j];
+      c[i] = s / qr.R(i, i);
+    }
+  }
+
   int m_ = 0, r_ = 0, rank_ = 0;
-  BoundedMatrix<ColsMax, ColsMax> work_;
-  Eigen::ColPivHouseholderQR<TransposedMatrix> qr_;
+  bool tall_full_rank_ = false;
+  PivotedQR<ColsMax, RowsMax> wide_;  // B^T: r x m
+  PivotedQR<RowsMax, ColsMax> tall_;  // B: m x r (m > r)
+  PivotedQR<RowsMax, ColsMax> ls_;    // R_k^T: m x k
   BoundedMatrix<RowsMax, ColsMax> K_;
-  Eigen::HouseholderQR<BoundedMatrix<RowsMax, ColsMax>> ls_;
-  BoundedVector<RowsMax> rhs_p_;
-  BoundedVector<ColsMax> y_;
+  BoundedMatrix<ColsMax, ColsMax> work_;
+  BoundedVector<(RowsMax > ColsMax ? RowsMax : ColsMax)> c_;
 };
 
 }  // namespace quadctl::wbc

@@ -64,22 +64,20 @@ struct Task {
   template <class Vec>
   double equalityResidual(const Vec& z) const {
     if (rowsEq() == 0) return 0.0;
-    double s = 0.0;
-    for (int i = 0; i < rowsEq(); ++i) {
-      const double r = A.row(i).dot(z) - b[i];
-      s += r * r;
-    }
-    return std::sqrt(s);
+    BoundedVector<EqMax> r;
+    r.noalias() = A * z;  // column-major GEMV (vectorised), bounded temporary
+    r -= b;
+    return r.norm();
   }
 
   /// max_i max(lower_i - C_i z, C_i z - upper_i, 0) (unweighted).
   template <class Vec>
   double inequalityViolation(const Vec& z) const {
+    if (rowsIn() == 0) return 0.0;
+    BoundedVector<InMax> c;
+    c.noalias() = C * z;
     double v = 0.0;
-    for (int i = 0; i < rowsIn(); ++i) {
-      const double c = C.row(i).dot(z);
-      v = std::max(v, std::max(lower[i] - c, c - upper[i]));
-    }
+    for (int i = 0; i < rowsIn(); ++i) v = std::max(v, std::max(lower[i] - c[i], c[i] - upper[i]));
     return v;
   }
 
@@ -88,14 +86,19 @@ struct Task {
   template <class Vec>
   double residual(const Vec& z) const {
     double s = 0.0;
-    for (int i = 0; i < rowsEq(); ++i) {
-      const double r = A.row(i).dot(z) - b[i];
-      s += r * r;
+    if (rowsEq() > 0) {
+      BoundedVector<EqMax> r;
+      r.noalias() = A * z;
+      r -= b;
+      s = r.squaredNorm();
     }
-    for (int i = 0; i < rowsIn(); ++i) {
-      const double c = C.row(i).dot(z);
-      const double v = std::max(0.0, std::max(lower[i] - c, c - upper[i]));
-      s += v * v;
+    if (rowsIn() > 0) {
+      BoundedVector<InMax> c;
+      c.noalias() = C * z;
+      for (int i = 0; i < rowsIn(); ++i) {
+        const double v = std::max(0.0, std::max(lower[i] - c[i], c[i] - upper[i]));
+        s += v * v;
+      }
     }
     return std::sqrt(s);
   }

@@ -66,7 +66,7 @@ void dynamicConsistencyTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, T
   t.resize(cs.numVariables(nv), 6, 0);
   t.A.leftCols(nv) = d.M.template topRows<6>();
   for (int k = 0; k < cs.count; ++k)
-    t.A.block(0, nv + 3 * k, 6, 3) = -d.J_foot[cs.legs[k]].template leftCols<6>().transpose();
+    t.A.template block<6, 3>(0, nv + 3 * k) = -d.J_foot[cs.legs[k]].template leftCols<6>().transpose();
   t.b = -d.h.template head<6>();
 }
 
@@ -80,7 +80,7 @@ void torqueLimitTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const ty
   t.resize(cs.numVariables(nv), 0, nj);
   t.C.leftCols(nv) = d.M.template bottomRows<nj>();
   for (int k = 0; k < cs.count; ++k)
-    t.C.block(0, nv + 3 * k, nj, 3) = -d.J_foot[cs.legs[k]].template rightCols<nj>().transpose();
+    t.C.template block<nj, 3>(0, nv + 3 * k) = -d.J_foot[cs.legs[k]].template rightCols<nj>().transpose();
   t.lower = -tau_max - d.h.template tail<nj>();
   t.upper = tau_max - d.h.template tail<nj>();
 }
@@ -119,8 +119,8 @@ void contactMotionTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, TaskT&
   constexpr int nv = ModelT::nv;
   t.resize(cs.numVariables(nv), 3 * cs.count, 0);
   for (int k = 0; k < cs.count; ++k) {
-    t.A.block(3 * k, 0, 3, nv) = d.J_foot[cs.legs[k]];
-    t.b.segment(3 * k, 3) = -d.foot_Jdotv[cs.legs[k]];
+    t.A.template block<3, nv>(3 * k, 0) = d.J_foot[cs.legs[k]];
+    t.b.template segment<3>(3 * k) = -d.foot_Jdotv[cs.legs[k]];
   }
 }
 
@@ -129,8 +129,8 @@ template <class TaskT, int Legs>
 void contactForceRegularisationTask(int nv, const ContactSet<Legs>& cs, const std::array<Vec3, std::size_t(Legs)>& f_ref, TaskT& t) {
   t.resize(cs.numVariables(nv), 3 * cs.count, 0);
   for (int k = 0; k < cs.count; ++k) {
-    t.A.block(3 * k, nv + 3 * k, 3, 3).setIdentity();
-    t.b.segment(3 * k, 3) = f_ref[cs.legs[k]];
+    t.A.template block<3, 3>(3 * k, nv + 3 * k).setIdentity();
+    t.b.template segment<3>(3 * k) = f_ref[cs.legs[k]];
   }
 }
 
@@ -139,8 +139,8 @@ void contactForceRegularisationTask(int nv, const ContactSet<Legs>& cs, const st
 template <class TaskT, class Jac>
 void cartesianPositionRows(TaskT& t, int row, const Jac& J, const Vec3& Jdotv, const Vec3& p, const Vec3& v,
                            const Vec3& p_ref, const Vec3& v_ref, const Vec3& a_ref, const Vec3& kp, const Vec3& kd) {
-  t.A.block(row, 0, 3, J.cols()) = J;
-  t.b.segment(row, 3) = a_ref + kp.cwiseProduct(p_ref - p) + kd.cwiseProduct(v_ref - v) - Jdotv;
+  t.A.template block<3, Jac::ColsAtCompileTime>(row, 0) = J;
+  t.b.template segment<3>(row) = a_ref + kp.cwiseProduct(p_ref - p) + kd.cwiseProduct(v_ref - v) - Jdotv;
 }
 
 /// CoM position task (eqs. 41-43 on the centre of mass).
@@ -174,10 +174,10 @@ void baseOrientationTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, cons
                          const Mat3& R_ref, const Vec3& w_ref, const Vec3& wdot_ref, const Vec3& kp, const Vec3& kd,
                          TaskT& t) {
   t.resize(cs.numVariables(ModelT::nv), 3, 0);
-  t.A.block(0, 3, 3, 3).setIdentity();
+  t.A.template block<3, 3>(0, 3).setIdentity();
   const Mat3& R = d.oMb.R;
   const Vec3 e = R * logSO3(R.transpose() * R_ref);
-  t.b.segment(0, 3) = wdot_ref + kp.cwiseProduct(e) + kd.cwiseProduct(w_ref - v.template segment<3>(3));
+  t.b.template segment<3>(0) = wdot_ref + kp.cwiseProduct(e) + kd.cwiseProduct(w_ref - v.template segment<3>(3));
 }
 
 /// Minimum motion / nominal posture, eq. 47: joint accelerations
@@ -188,7 +188,7 @@ void postureTask(const ContactSet<Legs>& cs, const typename ModelT::ConfigVector
                  double kd, TaskT& t) {
   constexpr int nj = ModelT::nj;
   t.resize(cs.numVariables(ModelT::nv), nj, 0);
-  t.A.block(0, 6, nj, nj).setIdentity();
+  t.A.template block<nj, nj>(0, 6).setIdentity();
   t.b = kp * (q_nom - q.template tail<nj>()) - kd * v.template tail<nj>();
 }
 
@@ -201,7 +201,7 @@ typename ModelT::JointVector jointTorques(const Data<ModelT>& d, const ContactSe
   typename ModelT::JointVector tau = d.h.template tail<nj>();
   tau.noalias() += d.M.template bottomRows<nj>() * z.head(nv);
   for (int k = 0; k < cs.count; ++k)
-    tau.noalias() -= d.J_foot[cs.legs[k]].template rightCols<nj>().transpose() * z.segment(nv + 3 * k, 3);
+    tau.noalias() -= d.J_foot[cs.legs[k]].template rightCols<nj>().transpose() * z.template segment<3>(nv + 3 * k);
   return tau;
 }
 
