@@ -7,10 +7,15 @@
 //
 //   tick_replay [ticks=20000] [warmup=200] [mode=hierarchical|weighted]
 // The warm-up ticks (first touches of the code and data) are not counted.
+// "total_thread_cpu" is the same tick timed with the thread's CPU clock
+// (CLOCK_THREAD_CPUTIME_ID, read outside the tick): on a shared machine its
+// maximum is the algorithm's worst case, while the steady_clock maximum also
+// contains preemption by other processes.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -36,7 +41,7 @@ int main(int argc, char** argv) {
   cmd.gait = planner::GaitType::Trot;
 
   constexpr int S = control::kStageCount;
-  std::vector<std::vector<double>> t(S);
+  std::vector<std::vector<double>> t(S + 1);  // + thread CPU time of the tick
   for (auto& v : t) v.reserve(static_cast<size_t>(ticks));
   long qp_ticks = 0, safe_ticks = 0, backtracks = 0;
   long stance_hist[5] = {0, 0, 0, 0, 0};
@@ -44,10 +49,14 @@ int main(int argc, char** argv) {
     const double time = 0.002 * static_cast<double>(k);
     trot.stateAt(model, time, st.q, st.v, st.contact);
     st.time = time;
+    timespec c0, c1;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     ctl.tick(st, cmd);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
     if (k < warmup) continue;
     const auto& dg = ctl.diagnostics();
     for (int s = 0; s < S; ++s) t[s].push_back(dg.stage_us[s]);
+    t[S].push_back(1e6 * static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-3 * static_cast<double>(c1.tv_nsec - c0.tv_nsec));
     qp_ticks += dg.wbc.solver.qp_solves > 0;
     backtracks += dg.wbc.solver.backtracks;
     safe_ticks += dg.safe_mode;
@@ -60,7 +69,7 @@ int main(int argc, char** argv) {
   std::printf("  \"stance_feet_histogram\": [%ld, %ld, %ld, %ld, %ld],\n", stance_hist[0], stance_hist[1],
               stance_hist[2], stance_hist[3], stance_hist[4]);
   std::printf("  \"stages_us\": {\n");
-  for (int s = 0; s < S; ++s) {
+  for (int s = 0; s <= S; ++s) {
     std::vector<double>& v = t[s];
     double mean = 0.0;
     for (double x : v) mean += x;
@@ -70,7 +79,8 @@ int main(int argc, char** argv) {
     const double p99 = v.empty() ? 0.0 : v[std::min(v.size() - 1, v.size() * 99 / 100)];
     const double mx = v.empty() ? 0.0 : v.back();
     std::printf("    \"%s\": {\"mean\": %.3f, \"median\": %.3f, \"p99\": %.3f, \"max\": %.3f}%s\n",
-                control::toString(static_cast<control::Stage>(s)), mean, med, p99, mx, s + 1 < S ? "," : "");
+                s < S ? control::toString(static_cast<control::Stage>(s)) : "total_thread_cpu", mean, med, p99, mx,
+                s < S ? "," : "");
   }
   std::printf("  }\n}\n");
   return safe_ticks == 0 ? 0 : 1;

@@ -52,6 +52,9 @@ TEST_CASE("configuration from the model: mass, composite inertia, hip offsets, h
   forwardKinematics(m, d, nominalConfiguration(m, cfg.base_height, cfg.q_nominal));
   for (int l = 0; l < 4; ++l) CHECK(std::abs(d.foot_pos[l].z() - m.foot_radius) < 0.02);
   CHECK(cfg.planner.foothold.ground_height == doctest::Approx(m.foot_radius));
+  // Friction pyramid inscribed in the cone of mu = 0.6, the same in the planner and the WBC.
+  CHECK(cfg.planner.force.mu == doctest::Approx(0.6 / std::sqrt(2.0)));
+  CHECK(cfg.wbc.mu == cfg.planner.force.mu);
   for (int l = 0; l < 4; ++l) {
     const Vec3 hip = m.hipPosition(l);
     CHECK(std::abs(cfg.planner.foothold.hip_offset[l].x() - hip.x()) < 0.05);

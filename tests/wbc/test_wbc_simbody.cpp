@@ -34,7 +34,7 @@ TEST_CASE("Simbody forward dynamics of (tau, lambda) reproduces the WBC accelera
       const auto& sol = w.solve(d, q, v, nearbyReference(m, d, stance, rng, trial % 2 ? 1.0 : 20.0));
       REQUIRE(sol.success);
       sim.setState(s, q, v);
-      sim.system.realize(s, SimTK::Stage::Velocity);
+      sim.system.realize(s, SimTK::Stage::Dynamics);  // calcAcceleration needs Dynamics
       SimTK::Vector_<SimTK::SpatialVec> F(sim.matter.getNumBodies());
       F.setToZero();
       auto addGravity = [&](const SimTK::MobilizedBody& mb, const Inertia& I) {

@@ -65,6 +65,8 @@ struct ControllerConfig {
   double base_height = 0.30;  ///< m, nominal standing height of the base origin above the ground
   double ground_height = 0.0; ///< world z of the flat ground
   JointVector q_nominal = JointVector::Zero();  ///< nominal standing joint posture
+  double friction_mu = 0.6;   ///< ground friction coefficient (cone), used by makeControllerConfig
+  bool inscribe_pyramid = true;  ///< pyramid bound mu / sqrt(2) per axis (inside the cone) instead of mu
   SrbInertiaSource srb_inertia = SrbInertiaSource::CompositeNominal;
   ContactSource contact_source = ContactSource::Planned;
   planner::PlannerParams<kLegs> planner;
@@ -146,12 +148,14 @@ void configureFromModel(const ModelT& model, ControllerConfig<ModelT>& cfg) {
   cfg.safety.max_ang_cmd = P.body.max_ang_vel;
 }
 
-/// Defaults for a model: nominalPosture, base_height 0.30 m, then configureFromModel.
+/// Defaults for a model: nominalPosture, base_height 0.30 m, the friction
+/// pyramid of friction_mu (inscribed), then configureFromModel.
 template <class ModelT>
 ControllerConfig<ModelT> makeControllerConfig(const ModelT& model, double base_height = 0.30) {
   ControllerConfig<ModelT> cfg;
   cfg.base_height = base_height;
   cfg.q_nominal = nominalPosture<ModelT>();
+  cfg.planner.force.mu = cfg.inscribe_pyramid ? cfg.friction_mu / std::sqrt(2.0) : cfg.friction_mu;
   configureFromModel(model, cfg);
   return cfg;
 }
@@ -215,7 +219,7 @@ class Controller {
         fault = SafetyReason::QuaternionNotUnit;
       } else {
         q_.template segment<4>(3) /= qn;
-        dg.quaternion_renormalised = qn != 1.0;
+        dg.quaternion_renormalised = std::abs(qn - 1.0) > 1e-12;  // more than round-off
       }
     }
     planner::MotionCommand pc;

@@ -7,6 +7,16 @@
 //   cfg.task(TaskId::Posture).priority = 2;                   // move a task
 //   cfg.task(TaskId::SwingFootPosition).weight = 1.0;         // re-weight
 //   cfg.task(TaskId::ContactForceRegularisation).priority = -1; // disable
+//
+// Table 3 in the strict hierarchy (measured, tests/wbc/test_wbc_physics.cpp):
+// priorities 0 and 1 leave nv + 3 nc - 6 - 3 nc = 12 free directions of z
+// for any number nc of stance feet (0 to 4), and the priority-2 rows (CoM 3,
+// orientation 3, swing feet 3 each, force regularisation 3 per stance foot:
+// always 18 rows) have rank 12 on them, so priority 3 (posture) always meets
+// an empty null space and never acts: every direction, joint drift
+// included, is already fixed by priority 2. The posture task acts in the
+// weighted mode (WbcMode::Weighted), when it is moved into priority 2, or
+// when tasks are disabled so that a level leaves freedom.
 #include <array>
 
 #include "quadctl/qp/settings.hpp"
