@@ -61,14 +61,15 @@ class PivotedQR {
   template <class X>
   void applyQOnTheRight(X& x) const {
     const int rows = static_cast<int>(x.rows());
+    w_.resize(rows);
     for (int j = 0; j < k_; ++j) {
       if (tau_[j] == 0.0) continue;
       // w = x(:, j:m) v  (v_j = 1), then x(:, j:m) -= tau w v^T.
-      w_.head(rows) = x.col(j);
-      for (int i = j + 1; i < m_; ++i) w_.head(rows) += qr_(i, j) * x.col(i);
-      w_.head(rows) *= tau_[j];
-      x.col(j) -= w_.head(rows);
-      for (int i = j + 1; i < m_; ++i) x.col(i) -= qr_(i, j) * w_.head(rows);
+      w_ = x.col(j);
+      for (int i = j + 1; i < m_; ++i) w_ += qr_(i, j) * x.col(i);
+      w_ *= tau_[j];
+      x.col(j) -= w_;
+      for (int i = j + 1; i < m_; ++i) x.col(i) -= qr_(i, j) * w_;
     }
   }
 
