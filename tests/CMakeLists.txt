@@ -5,7 +5,7 @@ include(doctest)
 # One doctest executable per area; each TEST_CASE becomes a CTest test.
 function(quadctl_add_test name)
   cmake_parse_arguments(T "SIMBODY" "" "LIBS" ${ARGN})
-  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/alloc_counter.cpp)
   target_link_libraries(${name} PRIVATE quadctl::quadctl doctest::doctest ${T_LIBS})
   target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)

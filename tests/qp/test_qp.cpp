@@ -1,6 +1,5 @@
 // QP solver tests: infeasibility, invalid input, warm start, semidefinite and
 // rank-deficient Hessians (regularisation effect), heap freedom, iteration cap.
-// This is the one TU of test_qp that includes alloc_counter.hpp.
 #include "qp_test_common.hpp"
 
 #include "alloc_counter.hpp"

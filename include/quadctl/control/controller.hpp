@@ -35,8 +35,11 @@
 // config() may be changed between ticks (WBC weights, priorities, gains,
 // joint gains, safety); planner parameters are copied into the planner at
 // construction, change them through planner() afterwards.
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 #include "quadctl/control/diagnostics.hpp"
