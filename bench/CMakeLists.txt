@@ -17,14 +17,21 @@ endif()
 # _mm512_extractf64x4_pd in the row-major GEMV kernel, 512-bit loads in
 # dead branches of run-time-sized 3-vector assignments); they are not in
 # quadctl code, so they are silenced for these targets only.
-set(QUADCTL_AVX512_FALSE_POSITIVES -Wno-maybe-uninitialized -Wno-array-bounds)
+set(QUADCTL_AVX512_FALSE_POSITIVES)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(QUADCTL_AVX512_FALSE_POSITIVES -Wno-maybe-uninitialized -Wno-array-bounds)
+endif()
+# The A1 control stack, compiled once for bench_wbc and tick_replay.
+add_library(quadctl_bench_stack OBJECT a1_stack.cpp)
+target_link_libraries(quadctl_bench_stack PUBLIC quadctl::quadctl)
+target_compile_options(quadctl_bench_stack PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native ${QUADCTL_AVX512_FALSE_POSITIVES})
 if(TARGET bench_wbc)
-  target_link_libraries(bench_wbc PRIVATE quadctl::urdf)
+  target_link_libraries(bench_wbc PRIVATE quadctl::urdf quadctl_bench_stack)
   target_compile_options(bench_wbc PRIVATE ${QUADCTL_AVX512_FALSE_POSITIVES})
 endif()
 # Deterministic replay of the full control tick (plain main, prints JSON).
 if(TARGET quadctl::urdf AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tick_replay.cpp)
   add_executable(tick_replay tick_replay.cpp)
-  target_link_libraries(tick_replay PRIVATE quadctl::urdf)
+  target_link_libraries(tick_replay PRIVATE quadctl::urdf quadctl_bench_stack)
   target_compile_options(tick_replay PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native ${QUADCTL_AVX512_FALSE_POSITIVES})
 endif()

@@ -12,9 +12,12 @@
 #include <random>
 #include <string>
 
-#include "quadctl/control/controller.hpp"
+#include "quadctl/control/instantiate.hpp"
 #include "quadctl/io/urdf.hpp"
 #include "synthetic_trot.hpp"
+
+// The stack itself is compiled once, in a1_stack.cpp (same flags).
+QUADCTL_EXTERN_CONTROL_STACK(4, 3)
 
 using namespace quadctl;
 using A1 = Model<4, 3>;

@@ -24,6 +24,7 @@ option(QUADCTL_SIM_WITH_CONTROLLER "Drive quadctl_sim with quadctl's Controller"
 if(QUADCTL_SIM_WITH_CONTROLLER AND EXISTS ${PROJECT_SOURCE_DIR}/include/quadctl/control/controller.hpp
    AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include/quadctl_sim/quadctl_controller.hpp)
   target_compile_definitions(quadctl_sim PRIVATE QUADCTL_SIM_HAVE_CONTROLLER)
+  target_sources(quadctl_sim PRIVATE a1_stack.cpp)
   message(STATUS "quadctl_sim: using quadctl::Controller")
 else()
   message(STATUS "quadctl_sim: quadctl::Controller not available, fallback stand controller only")

@@ -27,6 +27,12 @@
 #include "quadctl_sim/quadctl_controller.hpp"
 #define QUADCTL_SIM_WITH_CONTROLLER 1
 #endif
+#ifdef QUADCTL_SIM_HAVE_CONTROLLER
+// The control stack is compiled in its own translation unit (a1_stack.cpp),
+// in parallel with this one.
+#include "quadctl/control/instantiate.hpp"
+QUADCTL_EXTERN_CONTROL_STACK(4, 3)
+#endif
 
 #ifndef QUADCTL_SIM_PLOT_SCRIPT
 #define QUADCTL_SIM_PLOT_SCRIPT "plot.py"

@@ -1,25 +1,36 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
+# Compiled once per build and linked into every test: doctest's main, the
+# counting operator new/delete, and the A1-shaped control stack (the most
+# expensive templates; a1_stack.hpp makes test files use this copy).
+add_library(quadctl_test_support OBJECT support/test_main.cpp support/alloc_counter.cpp support/a1_stack.cpp)
+target_link_libraries(quadctl_test_support PUBLIC quadctl::quadctl doctest::doctest)
+target_include_directories(quadctl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(quadctl_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(quadctl_test_support PRIVATE ${QUADCTL_WARNINGS})
+if(QUADCTL_SANITIZE)
+  target_compile_options(quadctl_test_support PUBLIC
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(quadctl_test_support PUBLIC -fsanitize=address,undefined)
+endif()
+
 # quadctl_add_test(NAME SOURCES... [LIBS libs...] [SIMBODY])
 # One doctest executable per area; each TEST_CASE becomes a CTest test.
 function(quadctl_add_test name)
   cmake_parse_arguments(T "SIMBODY" "" "LIBS" ${ARGN})
-  add_executable(${name} ${T_UNPARSED_ARGUMENTS} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/alloc_counter.cpp)
-  target_link_libraries(${name} PRIVATE quadctl::quadctl doctest::doctest ${T_LIBS})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE quadctl_test_support ${T_LIBS})
   target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
-  target_compile_definitions(${name} PRIVATE EIGEN_RUNTIME_NO_MALLOC
+  target_compile_definitions(${name} PRIVATE
     QUADCTL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     QUADCTL_TEST_DATA_DIR="${CMAKE_CURRENT_FUNCTION_LIST_DIR}/data")
   if(T_SIMBODY)
     # Debian's SimTK is built without NDEBUG and changes class layout with it.
+    # (The support library keeps the build type's NDEBUG: the two only differ
+    # in whether Eigen's asserts are compiled in.)
     target_compile_options(${name} PRIVATE -UNDEBUG)
     target_link_libraries(${name} PRIVATE SimTKsimbody SimTKmath SimTKcommon)
-  endif()
-  if(QUADCTL_SANITIZE)
-    target_compile_options(${name} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-    target_link_options(${name} PRIVATE -fsanitize=address,undefined)
   endif()
   doctest_discover_tests(${name} TEST_PREFIX "${name}:")
 endfunction()

@@ -10,6 +10,7 @@
 #include "quadctl/control/controller.hpp"
 #include "quadctl/io/urdf.hpp"
 #include "synthetic_trot.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;
 using namespace quadctl::control;

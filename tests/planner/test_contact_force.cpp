@@ -6,6 +6,7 @@
 
 #include "quadctl/planner/contact_force.hpp"
 #include "quadctl/planner/foothold.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;
 using namespace quadctl::planner;

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "quadctl/planner/planner_all.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;
 using namespace quadctl::planner;

@@ -1,1 +1,1 @@
-quadctl_add_test(test_qp test_qp.cpp test_qp_random.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp)
+quadctl_add_test(test_qp test_qp.cpp test_qp_random.cpp)

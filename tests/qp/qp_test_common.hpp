@@ -29,6 +29,11 @@
 
 #include "quadctl/qp/qp.hpp"
 
+// The two solver shapes both test files use are compiled once, in
+// test_qp_random.cpp (qp::Solver's members are all out of class).
+extern template class quadctl::qp::Solver<30, 10, 60>;
+extern template class quadctl::qp::Solver<4, 2, 6>;
+
 #include <doctest/doctest.h>
 #include <string>
 

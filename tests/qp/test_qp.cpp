@@ -142,9 +142,9 @@ TEST_CASE("qp: status strings and a hand-checked problem") {
 }
 
 TEST_CASE("qp: MEqMax = 0 instantiation and empty constraint sets") {
-  Solver<3, 0, 2> s;
-  Solver<3, 0, 2>::ProblemType p(3, 0, 0);
-  Solver<3, 0, 2>::ResultType r;
+  Force s;  // MEqMax = 0, used here with n = 3 of 12
+  Force::ProblemType p(3, 0, 0);
+  Force::ResultType r;
   p.H.setIdentity();
   p.H *= 2.0;
   p.g << 2, -4, 6;
@@ -348,7 +348,7 @@ TEST_CASE("qp: warm start matches cold start in <= iterations on a drifting cont
   auto p = std::make_unique<Force::ProblemType>();
   Force::ResultType rw, rc;
   long it_w = 0, it_c = 0;
-  int more = 0, warm_used = 0, active_total = 0;
+  int warm_used = 0, active_total = 0;
   double worst = 0.0;
   for (int step = 0; step < 200; ++step) {
     contactForceProblem(0.01 * step, *p);
@@ -359,7 +359,6 @@ TEST_CASE("qp: warm start matches cold start in <= iterations on a drifting cont
     CHECK(dx <= 1e-9);
     CHECK(std::abs(rw.objective - rc.objective) <= 1e-9 * (1 + std::abs(rc.objective)));
     CHECK(rw.iterations <= rc.iterations);
-    more += rw.iterations > rc.iterations;
     it_w += rw.iterations;
     it_c += rc.iterations;
     warm_used += rw.warm_started;
@@ -515,8 +514,8 @@ TEST_CASE("qp: rank-deficient H with inequalities: known unique optimum and brut
   CHECK(compared_x >= 40);
   // (b) brute force with least-squares data (g = -M'm, in the range of H) on
   //     n <= 4; the optimum may be non-unique: compare objective values.
-  Solver<4, 2, 6> sb;
-  Solver<4, 2, 6>::ResultType rb;
+  Small sb;
+  Small::ResultType rb;
   double worst_f = 0;
   for (int k = 0; k < 60; ++k) {
     const int n = rng.integer(2, 4), rk = rng.integer(1, n - 1);

@@ -7,6 +7,10 @@
 
 #include <memory>
 
+// Declared extern in qp_test_common.hpp: the one compiled copy of each.
+template class quadctl::qp::Solver<30, 10, 60>;
+template class quadctl::qp::Solver<4, 2, 6>;
+
 using namespace quadctl::qp;
 using qpt::Dyn;
 using qpt::MatrixXd;

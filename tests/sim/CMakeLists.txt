@@ -8,7 +8,7 @@
 #    metrics.json "pass": true, "fell": false, i.e. no fall and every target
 #    of issue 6 met (thresholds in scenarios.hpp, not loosened here).
 #    The scenarios run at full length (about 1.5 min in all on 2 cores).
-quadctl_add_test(test_sim_harness test_sim_harness.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp
+quadctl_add_test(test_sim_harness test_sim_harness.cpp
   LIBS quadctl::urdf SIMBODY)
 target_include_directories(test_sim_harness PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 

@@ -9,6 +9,7 @@
 #include "quadctl/io/urdf.hpp"
 #include "quadctl_sim/scenarios.hpp"
 #include "quadctl_sim/stand_controller.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl_sim;
 using A1 = quadctl::Model<4, 3>;

@@ -1,10 +1,10 @@
-quadctl_add_test(test_wbc_hierarchy test_hierarchy.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp)
+quadctl_add_test(test_wbc_hierarchy test_hierarchy.cpp)
 if(TARGET quadctl::urdf)
-  quadctl_add_test(test_wbc_physics test_wbc_physics.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp
+  quadctl_add_test(test_wbc_physics test_wbc_physics.cpp
     LIBS quadctl::urdf)
 endif()
 if(Simbody_FOUND AND TARGET quadctl::urdf)
-  quadctl_add_test(test_wbc_simbody test_wbc_simbody.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/test_main.cpp
+  quadctl_add_test(test_wbc_simbody test_wbc_simbody.cpp
     LIBS quadctl::urdf SIMBODY)
   target_include_directories(test_wbc_simbody PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 endif()

@@ -79,12 +79,21 @@ struct Lexicographic {
       const quadctl::qp::Status s = solver.solve(prob, res);
       if (s != quadctl::qp::Status::Optimal) return false;
       z = res.x.head(n);
-      // Impose this level's optimum on the next ones.
-      const DVec w_opt = A * z;
-      Aeq.conservativeResize(Aeq.rows() + A.rows(), n);
-      beq.conservativeResize(beq.size() + A.rows());
-      Aeq.bottomRows(A.rows()) = A;
-      beq.tail(A.rows()) = w_opt;
+      // Impose this level's optimum on the next ones: A z = A z*. The rows
+      // of all levels together are dependent (more rows than variables), and
+      // dependent equalities that agree only to rounding make a QP fail, so
+      // an orthonormal basis of their row space is imposed instead (Eigen's
+      // column-pivoting QR of [Aeq; A]', rank at 1e-10 relative).
+      if (A.rows() > 0) {
+        Dense stacked(Aeq.rows() + A.rows(), n);
+        stacked << Aeq, A;
+        Eigen::ColPivHouseholderQR<Dense> qr(stacked.transpose());
+        qr.setThreshold(1e-10);
+        const int r = static_cast<int>(qr.rank());
+        const Dense Q = qr.householderQ();
+        Aeq = Q.leftCols(r).transpose();
+        beq = Aeq * z;
+      }
       const int f0 = static_cast<int>(Cf.rows());
       Cf.conservativeResize(f0 + k, n);
       lf.conservativeResize(f0 + k);

@@ -15,6 +15,7 @@
 #include "quadctl/wbc/null_space.hpp"
 #include "quadctl/wbc/weighted.hpp"
 #include "lexicographic.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;
 using namespace quadctl::wbc;

@@ -11,6 +11,7 @@
 #include "lexicographic.hpp"
 #include "quadctl/dynamics/forward_dynamics.hpp"
 #include "wbc_fixtures.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;
 using namespace wbc_test;

@@ -8,6 +8,7 @@
 #include "wbc_fixtures.hpp"
 // (keep this order)
 #include "quadctl_sim/simbody_robot.hpp"
+#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;
 using namespace wbc_test;

@@ -198,121 +198,7 @@ class Controller {
       : model_(model), cfg_(cfg), planner_(cfg.planner), wbc_(model, cfg.wbc), safety_(cfg.safety) {}
 
   /// One tick. Never allocates, never throws; always returns a finite command.
-  const Output& tick(const State& in, const Command& command) {
-    using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
-    Diagnostics<kLegs>& dg = diag_;
-    const std::uint64_t tick_no = dg.tick + (ticked_ ? 1 : 0);
-    dg = Diagnostics<kLegs>();
-    dg.tick = tick_no;
-    ticked_ = true;
-    dg.time = in.time;
-    wbc_.config() = cfg_.wbc;
-    safety_.config() = cfg_.safety;
-
-    // ---- input ------------------------------------------------------------------
-    SafetyReason fault = SafetyReason::None;
-    q_ = in.q;
-    v_ = in.v;
-    if (!in.q.allFinite() || !in.v.allFinite() || !std::isfinite(in.time)) {
-      fault = SafetyReason::StateNotFinite;
-    } else {
-      const double qn = in.q.template segment<4>(3).norm();
-      if (std::abs(qn - 1.0) > cfg_.safety.quaternion_tolerance) {
-        fault = SafetyReason::QuaternionNotUnit;
-      } else {
-        q_.template segment<4>(3) /= qn;
-        dg.quaternion_renormalised = std::abs(qn - 1.0) > 1e-12;  // more than round-off
-      }
-    }
-    planner::MotionCommand pc;
-    SafetyReason warning = SafetyReason::None;
-    limitCommand(command, pc, dg, warning);
-    const auto t1 = clock::now();
-    dg.stage_us[static_cast<int>(Stage::Input)] = us(t0, t1);
-
-    auto t2 = t1, t3 = t1, t4 = t1;
-    if (fault == SafetyReason::None) {
-      // ---- robot terms ---------------------------------------------------------------
-      wbc::computeRobotTerms(model_, data_, q_, v_);
-      if (std::acos(std::clamp(data_.oMb.R(2, 2), -1.0, 1.0)) > cfg_.safety.max_tilt)
-        fault = SafetyReason::BaseTiltExceeded;
-      t2 = clock::now();
-      dg.stage_us[static_cast<int>(Stage::RobotTerms)] = us(t1, t2);
-    }
-    if (fault == SafetyReason::None) {
-      // ---- planner ---------------------------------------------------------------------
-      measured_.com_pos = data_.com;
-      measured_.com_vel = data_.com_vel;
-      measured_.R = data_.oMb.R;
-      measured_.omega = v_.template segment<3>(3);
-      measured_.foot_pos = data_.foot_pos;
-      if (reset_planner_) {
-        planner_.reset(measured_);
-        reset_planner_ = false;
-        dg.planner_reset = true;
-      }
-      const planner::PlannerOutput<kLegs>& po = planner_.update(measured_, pc);
-      dg.planner_ran = true;
-      dg.planner = po.status;
-      dg.gait = po.gait;
-      t3 = clock::now();
-      dg.stage_us[static_cast<int>(Stage::Planner)] = us(t2, t3);
-
-      // ---- whole-body controller -------------------------------------------------------
-      fillReference(po, in.contact);
-      dg.stance = ref_.stance;
-      const typename Wbc::Solution& sol = wbc_.solve(data_, q_, v_, ref_);
-      dg.wbc_ran = true;
-      dg.wbc = wbc_.report();
-      if (!sol.success) fault = SafetyReason::WbcFailed;
-      for (int p = 0; p < dg.wbc.solver.num_levels && p < 1; ++p)
-        if (dg.wbc.solver.levels[p].status == wbc::LevelStatus::QpSlack) dg.constraints_relaxed = true;
-      if (dg.constraints_relaxed && warning == SafetyReason::None) warning = SafetyReason::ConstraintsRelaxed;
-      t4 = clock::now();
-      dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);
-
-      if (fault == SafetyReason::None) {
-        hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, cfg_.dt, candidate_);
-        if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
-      }
-    }
-
-    // ---- safety and output -------------------------------------------------------------
-    const bool state_ok = fault == SafetyReason::None || fault == SafetyReason::WbcFailed ||
-                          fault == SafetyReason::OutputNotFinite || fault == SafetyReason::BaseTiltExceeded;
-    if (fault == SafetyReason::None) {
-      bool resumed = false;
-      const SafetyMode m = safety_.onGood(resumed);
-      if (m == SafetyMode::Normal) {
-        out_ = candidate_;
-        last_valid_ = candidate_;
-        have_last_valid_ = true;
-      } else {
-        damping(true);
-      }
-      if (resumed) reset_planner_ = true;  // re-anchor after a damping episode
-      dg.reason = warning;
-    } else {
-      const SafetyMode m = safety_.onFault(have_last_valid_);
-      if (m == SafetyMode::HoldLast)
-        out_ = last_valid_;
-      else
-        damping(state_ok);
-      dg.reason = fault;
-      if (m == SafetyMode::Damping) reset_planner_ = true;
-    }
-    dg.mode = safety_.mode();
-    dg.safe_mode = dg.mode != SafetyMode::Normal;
-    dg.fault_ticks = safety_.faultTicks();
-    dg.reason_text = toString(dg.reason);
-    for (int i = 0; i < nj; ++i)
-      dg.max_torque_ratio = std::max(dg.max_torque_ratio, std::abs(out_.tau_ff[i]) / model_.tau_max[i]);
-    const auto t5 = clock::now();
-    dg.stage_us[static_cast<int>(Stage::JointCommand)] = us(fault == SafetyReason::None ? t4 : t1, t5);
-    dg.stage_us[static_cast<int>(Stage::Total)] = us(t0, t5);
-    return out_;
-  }
+  const Output& tick(const State& in, const Command& command);
 
   /// Forget the last valid command, the safety state and re-anchor the planner at the next tick.
   void reset() {
@@ -409,5 +295,122 @@ class Controller {
   bool ticked_ = false;
   Diagnostics<kLegs> diag_;
 };
+
+template <class ModelT>
+auto Controller<ModelT>::tick(const State& in, const Command& command) -> const Output& {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  Diagnostics<kLegs>& dg = diag_;
+  const std::uint64_t tick_no = dg.tick + (ticked_ ? 1 : 0);
+  dg = Diagnostics<kLegs>();
+  dg.tick = tick_no;
+  ticked_ = true;
+  dg.time = in.time;
+  wbc_.config() = cfg_.wbc;
+  safety_.config() = cfg_.safety;
+
+  // ---- input ------------------------------------------------------------------
+  SafetyReason fault = SafetyReason::None;
+  q_ = in.q;
+  v_ = in.v;
+  if (!in.q.allFinite() || !in.v.allFinite() || !std::isfinite(in.time)) {
+    fault = SafetyReason::StateNotFinite;
+  } else {
+    const double qn = in.q.template segment<4>(3).norm();
+    if (std::abs(qn - 1.0) > cfg_.safety.quaternion_tolerance) {
+      fault = SafetyReason::QuaternionNotUnit;
+    } else {
+      q_.template segment<4>(3) /= qn;
+      dg.quaternion_renormalised = std::abs(qn - 1.0) > 1e-12;  // more than round-off
+    }
+  }
+  planner::MotionCommand pc;
+  SafetyReason warning = SafetyReason::None;
+  limitCommand(command, pc, dg, warning);
+  const auto t1 = clock::now();
+  dg.stage_us[static_cast<int>(Stage::Input)] = us(t0, t1);
+
+  auto t2 = t1, t3 = t1, t4 = t1;
+  if (fault == SafetyReason::None) {
+    // ---- robot terms ---------------------------------------------------------------
+    wbc::computeRobotTerms(model_, data_, q_, v_);
+    if (std::acos(std::clamp(data_.oMb.R(2, 2), -1.0, 1.0)) > cfg_.safety.max_tilt)
+      fault = SafetyReason::BaseTiltExceeded;
+    t2 = clock::now();
+    dg.stage_us[static_cast<int>(Stage::RobotTerms)] = us(t1, t2);
+  }
+  if (fault == SafetyReason::None) {
+    // ---- planner ---------------------------------------------------------------------
+    measured_.com_pos = data_.com;
+    measured_.com_vel = data_.com_vel;
+    measured_.R = data_.oMb.R;
+    measured_.omega = v_.template segment<3>(3);
+    measured_.foot_pos = data_.foot_pos;
+    if (reset_planner_) {
+      planner_.reset(measured_);
+      reset_planner_ = false;
+      dg.planner_reset = true;
+    }
+    const planner::PlannerOutput<kLegs>& po = planner_.update(measured_, pc);
+    dg.planner_ran = true;
+    dg.planner = po.status;
+    dg.gait = po.gait;
+    t3 = clock::now();
+    dg.stage_us[static_cast<int>(Stage::Planner)] = us(t2, t3);
+
+    // ---- whole-body controller -------------------------------------------------------
+    fillReference(po, in.contact);
+    dg.stance = ref_.stance;
+    const typename Wbc::Solution& sol = wbc_.solve(data_, q_, v_, ref_);
+    dg.wbc_ran = true;
+    dg.wbc = wbc_.report();
+    if (!sol.success) fault = SafetyReason::WbcFailed;
+    for (int p = 0; p < dg.wbc.solver.num_levels && p < 1; ++p)
+      if (dg.wbc.solver.levels[p].status == wbc::LevelStatus::QpSlack) dg.constraints_relaxed = true;
+    if (dg.constraints_relaxed && warning == SafetyReason::None) warning = SafetyReason::ConstraintsRelaxed;
+    t4 = clock::now();
+    dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);
+
+    if (fault == SafetyReason::None) {
+      hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, cfg_.dt, candidate_);
+      if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
+    }
+  }
+
+  // ---- safety and output -------------------------------------------------------------
+  const bool state_ok = fault == SafetyReason::None || fault == SafetyReason::WbcFailed ||
+                        fault == SafetyReason::OutputNotFinite || fault == SafetyReason::BaseTiltExceeded;
+  if (fault == SafetyReason::None) {
+    bool resumed = false;
+    const SafetyMode m = safety_.onGood(resumed);
+    if (m == SafetyMode::Normal) {
+      out_ = candidate_;
+      last_valid_ = candidate_;
+      have_last_valid_ = true;
+    } else {
+      damping(true);
+    }
+    if (resumed) reset_planner_ = true;  // re-anchor after a damping episode
+    dg.reason = warning;
+  } else {
+    const SafetyMode m = safety_.onFault(have_last_valid_);
+    if (m == SafetyMode::HoldLast)
+      out_ = last_valid_;
+    else
+      damping(state_ok);
+    dg.reason = fault;
+    if (m == SafetyMode::Damping) reset_planner_ = true;
+  }
+  dg.mode = safety_.mode();
+  dg.safe_mode = dg.mode != SafetyMode::Normal;
+  dg.fault_ticks = safety_.faultTicks();
+  dg.reason_text = toString(dg.reason);
+  for (int i = 0; i < nj; ++i)
+    dg.max_torque_ratio = std::max(dg.max_torque_ratio, std::abs(out_.tau_ff[i]) / model_.tau_max[i]);
+  const auto t5 = clock::now();
+  dg.stage_us[static_cast<int>(Stage::JointCommand)] = us(fault == SafetyReason::None ? t4 : t1, t5);
+  dg.stage_us[static_cast<int>(Stage::Total)] = us(t0, t5);
+  return out_;
+}
 
 }  // namespace quadctl::control

@@ -160,59 +160,7 @@ class ContactForcePlanner {
   /// Forces for this tick. `stance[i]`: foot i is in contact; moment arms
   /// from m.foot_pos; dt (s) ages the fallback memory.
   const Result& compute(const MeasuredState<Legs>& m, const BodyReferenceState& d, const std::array<bool, Legs>& stance,
-                        double dt) {
-    Result& out = res_;
-    for (auto& f : out.force) f.setZero();
-    out.limits_active = false;
-    age_ += std::isfinite(dt) && dt > 0.0 ? dt : 0.0;
-    int ns = 0;
-    for (int i = 0; i < Legs; ++i)
-      if (stance[i]) idx_[ns++] = i;
-    const bool inputs_ok = m.valid() && d.pos.allFinite() && d.vel.allFinite() && d.acc.allFinite() &&
-                           d.R.allFinite() && d.omega.allFinite() && d.omega_dot.allFinite();
-    out.acc_des = inputs_ok ? desiredAcceleration(m, d) : Vec6::Zero();
-    out.acc_achieved << p_.gravity, Vec3::Zero();
-    if (ns == 0) {
-      out.source = ForceSource::NoContact;
-      out.qp_iterations = 0;
-      return out;
-    }
-    if (stance != prev_stance_) solver_.resetWarmStart();  // active-set indices changed meaning
-    prev_stance_ = stance;
-
-    bool ok = false;
-    if (inputs_ok) {
-      buildProblem(m, out.acc_des, ns);
-      out.qp_status = solver_.solve(prob_, qpres_);
-      out.qp_iterations = qpres_.iterations;
-      ok = out.qp_status == qp::Status::Optimal && qpres_.x.allFinite();
-    } else {
-      out.qp_status = qp::Status::InvalidInput;
-      out.qp_iterations = 0;
-    }
-    if (ok) {
-      for (int j = 0; j < ns; ++j) out.force[idx_[j]] = qpres_.x.template segment<3>(3 * j);
-      out.limits_active = qpres_.num_active > 0;
-      out.source = ForceSource::Qp;
-    } else {
-      fallback(stance, ns);
-    }
-    out.projection = 0.0;
-    for (int i = 0; i < Legs; ++i) {
-      if (!stance[i]) continue;
-      const Vec3 c = clip(out.force[i]);
-      if (ok) out.projection = std::max(out.projection, (c - out.force[i]).cwiseAbs().maxCoeff());
-      out.force[i] = c;
-    }
-    if (ok) {
-      last_good_ = out.force;
-      last_stance_ = stance;
-      age_ = 0.0;
-      have_last_ = true;
-    }
-    if (inputs_ok) out.acc_achieved = achieved(m, out.force, stance);
-    return out;
-  }
+                        double dt);
 
   /// Project f into the pyramid and the normal-force bounds.
   Vec3 clip(const Vec3& f) const {
@@ -337,5 +285,61 @@ class ContactForcePlanner {
   double age_ = 0.0;
   bool have_last_ = false;
 };
+
+template <int Legs>
+auto ContactForcePlanner<Legs>::compute(const MeasuredState<Legs>& m, const BodyReferenceState& d,
+                                        const std::array<bool, Legs>& stance, double dt) -> const Result& {
+  Result& out = res_;
+  for (auto& f : out.force) f.setZero();
+  out.limits_active = false;
+  age_ += std::isfinite(dt) && dt > 0.0 ? dt : 0.0;
+  int ns = 0;
+  for (int i = 0; i < Legs; ++i)
+    if (stance[i]) idx_[ns++] = i;
+  const bool inputs_ok = m.valid() && d.pos.allFinite() && d.vel.allFinite() && d.acc.allFinite() &&
+                         d.R.allFinite() && d.omega.allFinite() && d.omega_dot.allFinite();
+  out.acc_des = inputs_ok ? desiredAcceleration(m, d) : Vec6::Zero();
+  out.acc_achieved << p_.gravity, Vec3::Zero();
+  if (ns == 0) {
+    out.source = ForceSource::NoContact;
+    out.qp_iterations = 0;
+    return out;
+  }
+  if (stance != prev_stance_) solver_.resetWarmStart();  // active-set indices changed meaning
+  prev_stance_ = stance;
+
+  bool ok = false;
+  if (inputs_ok) {
+    buildProblem(m, out.acc_des, ns);
+    out.qp_status = solver_.solve(prob_, qpres_);
+    out.qp_iterations = qpres_.iterations;
+    ok = out.qp_status == qp::Status::Optimal && qpres_.x.allFinite();
+  } else {
+    out.qp_status = qp::Status::InvalidInput;
+    out.qp_iterations = 0;
+  }
+  if (ok) {
+    for (int j = 0; j < ns; ++j) out.force[idx_[j]] = qpres_.x.template segment<3>(3 * j);
+    out.limits_active = qpres_.num_active > 0;
+    out.source = ForceSource::Qp;
+  } else {
+    fallback(stance, ns);
+  }
+  out.projection = 0.0;
+  for (int i = 0; i < Legs; ++i) {
+    if (!stance[i]) continue;
+    const Vec3 c = clip(out.force[i]);
+    if (ok) out.projection = std::max(out.projection, (c - out.force[i]).cwiseAbs().maxCoeff());
+    out.force[i] = c;
+  }
+  if (ok) {
+    last_good_ = out.force;
+    last_stance_ = stance;
+    age_ = 0.0;
+    have_last_ = true;
+  }
+  if (inputs_ok) out.acc_achieved = achieved(m, out.force, stance);
+  return out;
+}
 
 }  // namespace quadctl::planner

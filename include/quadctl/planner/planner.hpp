@@ -115,68 +115,7 @@ class MotionPlanner {
   }
 
   /// One tick of p.dt.
-  const Output& update(const MeasuredState<Legs>& m, const MotionCommand& c) {
-    if (!initialized_) reset(m);
-    const double dt = p_.dt;
-    const bool valid = m.valid();
-
-    body_.update(dt, c.v_cmd, c.w_cmd, m.com_pos, m.R);
-    const BodyReferenceState& ref = body_.state();
-    const double speed = std::hypot(ref.v_body.x(), ref.v_body.y()) + p_.turn_radius * std::abs(ref.w_body.z());
-    gait_.update(dt, speed, c.gait);
-
-    // Planning inputs: measured, or the reference when the estimate is broken.
-    const Vec3 pc = valid ? m.com_pos : ref.pos;
-    const Vec3 vc = valid ? m.com_vel : ref.vel;
-    const double yaw = valid ? yawOf(m.R) : yawOf(ref.R);
-    const double yaw_rate = valid ? m.omega.z() : ref.omega.z();
-    const double T_st = gait_.nominalStanceDuration();
-
-    for (int i = 0; i < Legs; ++i) {
-      const LegSchedule& L = gait_.leg(i);
-      const Vec3 foot_meas = m.foot_pos[i].allFinite() ? m.foot_pos[i] : out_.foot_pos[i];
-      if (L.lifted_off) start_[i] = foot_meas;  // eq. 13: p_s recorded at lift-off
-      if (L.touched_down) hold_[i] = foot_meas;
-      out_.stance[i] = L.stance;
-      out_.phase[i] = L.phase;
-      out_.time_left[i] = L.time_left;
-      out_.swing_duration[i] = L.swing_duration;
-      if (L.stance) {
-        target_[i] = hold_[i];
-        out_.foot_pos[i] = hold_[i];
-        out_.foot_vel[i].setZero();
-        out_.foot_acc[i].setZero();
-      } else {
-        target_[i] = foothold_.plan(i, pc, vc, yaw, yaw_rate, ref.vel, ref.omega.z(), T_st, L.time_left);
-        const SwingSample s = swingReference(start_[i], target_[i], p_.swing_height, L.phase, L.swing_duration);
-        out_.foot_pos[i] = s.pos;
-        out_.foot_vel[i] = s.vel;
-        out_.foot_acc[i] = s.acc;
-      }
-      out_.foothold[i] = target_[i];
-    }
-
-    const ContactForceResult<Legs>& fr = force_.compute(m, ref, out_.stance, dt);
-    out_.force = fr.force;
-
-    fillFromReference();
-    out_.time += dt;
-    out_.gait = gait_.gait();
-    PlannerStatus& st = out_.status;
-    const BodyReferenceFlags& bf = body_.flags();
-    st.command_clamped = bf.command_clamped;
-    st.command_rejected = bf.command_rejected;
-    st.accel_limited = bf.accel_limited;
-    st.reference_reanchored = bf.reanchored;
-    st.measurement_invalid = !valid;
-    st.force_fallback = fr.fallback();
-    st.force_limits_active = fr.limits_active;
-    st.gait_switched = gait_.switched();
-    st.force_source = fr.source;
-    st.qp_status = fr.qp_status;
-    st.qp_iterations = fr.qp_iterations;
-    return out_;
-  }
+  const Output& update(const MeasuredState<Legs>& m, const MotionCommand& c);
 
   const Output& output() const { return out_; }
   const Params& params() const { return p_; }
@@ -213,5 +152,69 @@ class MotionPlanner {
   Output out_;
   bool initialized_ = false;
 };
+
+template <int Legs>
+auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionCommand& c) -> const Output& {
+  if (!initialized_) reset(m);
+  const double dt = p_.dt;
+  const bool valid = m.valid();
+
+  body_.update(dt, c.v_cmd, c.w_cmd, m.com_pos, m.R);
+  const BodyReferenceState& ref = body_.state();
+  const double speed = std::hypot(ref.v_body.x(), ref.v_body.y()) + p_.turn_radius * std::abs(ref.w_body.z());
+  gait_.update(dt, speed, c.gait);
+
+  // Planning inputs: measured, or the reference when the estimate is broken.
+  const Vec3 pc = valid ? m.com_pos : ref.pos;
+  const Vec3 vc = valid ? m.com_vel : ref.vel;
+  const double yaw = valid ? yawOf(m.R) : yawOf(ref.R);
+  const double yaw_rate = valid ? m.omega.z() : ref.omega.z();
+  const double T_st = gait_.nominalStanceDuration();
+
+  for (int i = 0; i < Legs; ++i) {
+    const LegSchedule& L = gait_.leg(i);
+    const Vec3 foot_meas = m.foot_pos[i].allFinite() ? m.foot_pos[i] : out_.foot_pos[i];
+    if (L.lifted_off) start_[i] = foot_meas;  // eq. 13: p_s recorded at lift-off
+    if (L.touched_down) hold_[i] = foot_meas;
+    out_.stance[i] = L.stance;
+    out_.phase[i] = L.phase;
+    out_.time_left[i] = L.time_left;
+    out_.swing_duration[i] = L.swing_duration;
+    if (L.stance) {
+      target_[i] = hold_[i];
+      out_.foot_pos[i] = hold_[i];
+      out_.foot_vel[i].setZero();
+      out_.foot_acc[i].setZero();
+    } else {
+      target_[i] = foothold_.plan(i, pc, vc, yaw, yaw_rate, ref.vel, ref.omega.z(), T_st, L.time_left);
+      const SwingSample s = swingReference(start_[i], target_[i], p_.swing_height, L.phase, L.swing_duration);
+      out_.foot_pos[i] = s.pos;
+      out_.foot_vel[i] = s.vel;
+      out_.foot_acc[i] = s.acc;
+    }
+    out_.foothold[i] = target_[i];
+  }
+
+  const ContactForceResult<Legs>& fr = force_.compute(m, ref, out_.stance, dt);
+  out_.force = fr.force;
+
+  fillFromReference();
+  out_.time += dt;
+  out_.gait = gait_.gait();
+  PlannerStatus& st = out_.status;
+  const BodyReferenceFlags& bf = body_.flags();
+  st.command_clamped = bf.command_clamped;
+  st.command_rejected = bf.command_rejected;
+  st.accel_limited = bf.accel_limited;
+  st.reference_reanchored = bf.reanchored;
+  st.measurement_invalid = !valid;
+  st.force_fallback = fr.fallback();
+  st.force_limits_active = fr.limits_active;
+  st.gait_switched = gait_.switched();
+  st.force_source = fr.source;
+  st.qp_status = fr.qp_status;
+  st.qp_iterations = fr.qp_iterations;
+  return out_;
+}
 
 }  // namespace quadctl::planner

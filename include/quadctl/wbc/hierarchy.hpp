@@ -157,66 +157,7 @@ class HierarchicalSolver {
   /// warm starts are used only when it and the sizes match. Returns
   /// report().success; on failure z holds the last iterate and the report says
   /// which level failed and why.
-  bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0) {
-    report_ = Report();
-    sig_ = signature;
-    n_ = n;
-    z.setZero(n);
-    if (n <= 0 || n > NZ || count < 0 || count > MaxTasks) return fail(-1, qp::Status::InvalidInput);
-    buildLevels(tasks, count);
-    for (int i = 0; i < nt_; ++i)
-      if (sorted_[i]->cols() != n) return fail(-1, qp::Status::InvalidInput);
-    for (int p = 0; p < L_; ++p) {
-      mode_[p] = settings.defer_feasibility ? Mode::Deferred : Mode::Qp;
-      if (levelRowsEq(p) > LevelEqMax) return fail(p, qp::Status::InvalidInput);
-    }
-    zbar_.setZero(n);
-    Z_[0].setIdentity(n, n);
-    identity_[0] = true;
-    ncar_ = 0;
-    nver_ = 0;
-    last_qp_level_ = -1;
-    int p = 0;
-    int guard = 0;
-    while (true) {
-      if (++guard > (L_ + 2) * (L_ + 2)) return fail(p, qp::Status::MaxIterations);  // unreachable: <= L_ restarts
-      if (p == L_) {
-        // Deferred rows must hold at the final point.
-        if (nver_ < ncar_ && !tentativeRowsHold()) {
-          const int j = backtrackLevel(L_);
-          if (j < 0) return fail(L_ - 1, qp::Status::Infeasible);
-          p = restore(j);
-          continue;
-        }
-        nver_ = ncar_;
-        break;
-      }
-      snap_zbar_[p] = zbar_;
-      snap_ncar_[p] = ncar_;
-      snap_nver_[p] = nver_;
-      snap_lastqp_[p] = last_qp_level_;
-      group_start_[p] = p;
-      int q = mergeEnd(p);
-      if (q > p && !runMerged(p, q)) q = p;
-      if (q > p) {
-        p = q + 1;
-        continue;
-      }
-      const Step st = runLevel(p);
-      if (st == Step::Backtrack) {
-        const int j = backtrackLevel(p);
-        if (j < 0) return fail(p, report_.levels[p].qp_status);
-        p = restore(j);
-        continue;
-      }
-      if (st == Step::Fail) return fail(p, report_.levels[p].qp_status);
-      ++p;
-    }
-    z = zbar_;
-    finishReport(tasks, z);
-    report_.success = true;
-    return true;
-  }
+  bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0);
 
   const Report& report() const { return report_; }
   /// Number of levels of the last solve and the basis of the free directions
@@ -680,5 +621,68 @@ class HierarchicalSolver {
   QpSolver solver_;
   std::array<std::array<WarmStart, 2>, MaxTasks> warm_{};
 };
+
+template <int NZ, int EqMax, int InMax, int MaxTasks, int LevelEqMax, int InTotalMax>
+bool HierarchicalSolver<NZ, EqMax, InMax, MaxTasks, LevelEqMax, InTotalMax>::solve(const TaskT* const* tasks, int count, int n, Vector& z,
+                                                                      unsigned signature) {
+  report_ = Report();
+  sig_ = signature;
+  n_ = n;
+  z.setZero(n);
+  if (n <= 0 || n > NZ || count < 0 || count > MaxTasks) return fail(-1, qp::Status::InvalidInput);
+  buildLevels(tasks, count);
+  for (int i = 0; i < nt_; ++i)
+    if (sorted_[i]->cols() != n) return fail(-1, qp::Status::InvalidInput);
+  for (int p = 0; p < L_; ++p) {
+    mode_[p] = settings.defer_feasibility ? Mode::Deferred : Mode::Qp;
+    if (levelRowsEq(p) > LevelEqMax) return fail(p, qp::Status::InvalidInput);
+  }
+  zbar_.setZero(n);
+  Z_[0].setIdentity(n, n);
+  identity_[0] = true;
+  ncar_ = 0;
+  nver_ = 0;
+  last_qp_level_ = -1;
+  int p = 0;
+  int guard = 0;
+  while (true) {
+    if (++guard > (L_ + 2) * (L_ + 2)) return fail(p, qp::Status::MaxIterations);  // unreachable: <= L_ restarts
+    if (p == L_) {
+      // Deferred rows must hold at the final point.
+      if (nver_ < ncar_ && !tentativeRowsHold()) {
+        const int j = backtrackLevel(L_);
+        if (j < 0) return fail(L_ - 1, qp::Status::Infeasible);
+        p = restore(j);
+        continue;
+      }
+      nver_ = ncar_;
+      break;
+    }
+    snap_zbar_[p] = zbar_;
+    snap_ncar_[p] = ncar_;
+    snap_nver_[p] = nver_;
+    snap_lastqp_[p] = last_qp_level_;
+    group_start_[p] = p;
+    int q = mergeEnd(p);
+    if (q > p && !runMerged(p, q)) q = p;
+    if (q > p) {
+      p = q + 1;
+      continue;
+    }
+    const Step st = runLevel(p);
+    if (st == Step::Backtrack) {
+      const int j = backtrackLevel(p);
+      if (j < 0) return fail(p, report_.levels[p].qp_status);
+      p = restore(j);
+      continue;
+    }
+    if (st == Step::Fail) return fail(p, report_.levels[p].qp_status);
+    ++p;
+  }
+  z = zbar_;
+  finishReport(tasks, z);
+  report_.success = true;
+  return true;
+}
 
 }  // namespace quadctl::wbc

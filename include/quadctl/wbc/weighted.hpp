@@ -54,86 +54,7 @@ class WeightedSolver {
   /// Same contract as HierarchicalSolver::solve. The report has one entry
   /// per priority (status QpHard / QpSlack for all of them, the objective
   /// per priority as in the hierarchy).
-  bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0) {
-    report_ = Report();
-    z.setZero(n);
-    if (n <= 0 || n > NZ || count < 0 || count > MaxTasks) return fail(qp::Status::InvalidInput);
-    // Sort the enabled tasks by priority (stable).
-    nt_ = 0;
-    for (int i = 0; i < count; ++i) {
-      const TaskT* t = tasks[i];
-      if (!t || !t->enabled()) continue;
-      if (t->cols() != n) return fail(qp::Status::InvalidInput);
-      int k = nt_++;
-      while (k > 0 && sorted_[k - 1]->priority > t->priority) {
-        sorted_[k] = sorted_[k - 1];
-        --k;
-      }
-      sorted_[k] = t;
-    }
-    if (nt_ == 0) {
-      report_.success = true;
-      return true;
-    }
-    // Levels, scales and sizes.
-    int L = 0;
-    int meq = 0, kin_hard = 0, kin_soft = 0, rows_soft = 0;
-    const int p0 = sorted_[0]->priority;
-    for (int i = 0; i < nt_; ++i) {
-      const TaskT& t = *sorted_[i];
-      if (i == 0 || t.priority != sorted_[i - 1]->priority) {
-        level_of_[i] = L++;
-        report_.levels[L - 1].priority = t.priority;
-      } else {
-        level_of_[i] = L - 1;
-      }
-      LevelReport& rep = report_.levels[level_of_[i]];
-      ++rep.tasks;
-      rep.rows_eq += t.rowsEq();
-      rep.rows_in += t.rowsIn();
-      rep.free_before = n;
-      scale_[i] = t.priority == p0 ? 1.0 : t.weight * std::pow(settings.level_ratio, -(level_of_[i] - 1));
-      if (t.priority == p0) {
-        meq += t.rowsEq();
-        kin_hard += t.rowsIn();
-      } else {
-        kin_soft += t.rowsIn();
-        for (int j = 0; j < t.rowsIn(); ++j)
-          rows_soft += (std::isfinite(t.upper[j]) ? 1 : 0) + (std::isfinite(t.lower[j]) ? 1 : 0);
-      }
-    }
-    report_.num_levels = L;
-    if (meq > LevelEqMax || kin_hard + kin_soft > InTotalMax) return fail(qp::Status::InvalidInput);
-
-    bool ok = build(n, meq, kin_hard, kin_soft, rows_soft, false, signature) == qp::Status::Optimal;
-    bool softened = false;
-    if (!ok && last_status_ == qp::Status::Infeasible && kin_hard > 0) {
-      int rows_hard = 0;
-      for (int i = 0; i < nt_ && sorted_[i]->priority == p0; ++i)
-        for (int j = 0; j < sorted_[i]->rowsIn(); ++j)
-          rows_hard += (std::isfinite(sorted_[i]->upper[j]) ? 1 : 0) + (std::isfinite(sorted_[i]->lower[j]) ? 1 : 0);
-      ok = build(n, meq, kin_hard, kin_soft, rows_soft + rows_hard, true, signature) == qp::Status::Optimal;
-      softened = true;
-    }
-    for (int p = 0; p < L; ++p) {
-      LevelReport& rep = report_.levels[p];
-      rep.qp_status = last_status_;
-      rep.qp_iterations = res_.iterations;
-      rep.qp_solves = softened ? 2 : 1;
-      rep.status = ok ? (softened ? LevelStatus::QpSlack : LevelStatus::QpHard) : LevelStatus::Failed;
-    }
-    report_.qp_solves = softened ? 2 : 1;
-    if (!ok) return fail(last_status_);
-    z = res_.x.head(n);
-    for (int i = 0; i < nt_; ++i) {
-      const TaskT& t = *sorted_[i];
-      const double r = t.residual(z);
-      LevelReport& rep = report_.levels[level_of_[i]];
-      rep.objective = std::sqrt(rep.objective * rep.objective + t.weight * t.weight * r * r);
-    }
-    report_.success = true;
-    return true;
-  }
+  bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0);
 
   const Report& report() const { return report_; }
 
@@ -231,5 +152,88 @@ class WeightedSolver {
   QpSolver solver_;
   std::array<WarmStart, 2> warm_{};
 };
+
+template <int NZ, int EqMax, int InMax, int MaxTasks, int LevelEqMax, int InTotalMax>
+bool WeightedSolver<NZ, EqMax, InMax, MaxTasks, LevelEqMax, InTotalMax>::solve(const TaskT* const* tasks, int count, int n, Vector& z,
+                                                                  unsigned signature) {
+  report_ = Report();
+  z.setZero(n);
+  if (n <= 0 || n > NZ || count < 0 || count > MaxTasks) return fail(qp::Status::InvalidInput);
+  // Sort the enabled tasks by priority (stable).
+  nt_ = 0;
+  for (int i = 0; i < count; ++i) {
+    const TaskT* t = tasks[i];
+    if (!t || !t->enabled()) continue;
+    if (t->cols() != n) return fail(qp::Status::InvalidInput);
+    int k = nt_++;
+    while (k > 0 && sorted_[k - 1]->priority > t->priority) {
+      sorted_[k] = sorted_[k - 1];
+      --k;
+    }
+    sorted_[k] = t;
+  }
+  if (nt_ == 0) {
+    report_.success = true;
+    return true;
+  }
+  // Levels, scales and sizes.
+  int L = 0;
+  int meq = 0, kin_hard = 0, kin_soft = 0, rows_soft = 0;
+  const int p0 = sorted_[0]->priority;
+  for (int i = 0; i < nt_; ++i) {
+    const TaskT& t = *sorted_[i];
+    if (i == 0 || t.priority != sorted_[i - 1]->priority) {
+      level_of_[i] = L++;
+      report_.levels[L - 1].priority = t.priority;
+    } else {
+      level_of_[i] = L - 1;
+    }
+    LevelReport& rep = report_.levels[level_of_[i]];
+    ++rep.tasks;
+    rep.rows_eq += t.rowsEq();
+    rep.rows_in += t.rowsIn();
+    rep.free_before = n;
+    scale_[i] = t.priority == p0 ? 1.0 : t.weight * std::pow(settings.level_ratio, -(level_of_[i] - 1));
+    if (t.priority == p0) {
+      meq += t.rowsEq();
+      kin_hard += t.rowsIn();
+    } else {
+      kin_soft += t.rowsIn();
+      for (int j = 0; j < t.rowsIn(); ++j)
+        rows_soft += (std::isfinite(t.upper[j]) ? 1 : 0) + (std::isfinite(t.lower[j]) ? 1 : 0);
+    }
+  }
+  report_.num_levels = L;
+  if (meq > LevelEqMax || kin_hard + kin_soft > InTotalMax) return fail(qp::Status::InvalidInput);
+
+  bool ok = build(n, meq, kin_hard, kin_soft, rows_soft, false, signature) == qp::Status::Optimal;
+  bool softened = false;
+  if (!ok && last_status_ == qp::Status::Infeasible && kin_hard > 0) {
+    int rows_hard = 0;
+    for (int i = 0; i < nt_ && sorted_[i]->priority == p0; ++i)
+      for (int j = 0; j < sorted_[i]->rowsIn(); ++j)
+        rows_hard += (std::isfinite(sorted_[i]->upper[j]) ? 1 : 0) + (std::isfinite(sorted_[i]->lower[j]) ? 1 : 0);
+    ok = build(n, meq, kin_hard, kin_soft, rows_soft + rows_hard, true, signature) == qp::Status::Optimal;
+    softened = true;
+  }
+  for (int p = 0; p < L; ++p) {
+    LevelReport& rep = report_.levels[p];
+    rep.qp_status = last_status_;
+    rep.qp_iterations = res_.iterations;
+    rep.qp_solves = softened ? 2 : 1;
+    rep.status = ok ? (softened ? LevelStatus::QpSlack : LevelStatus::QpHard) : LevelStatus::Failed;
+  }
+  report_.qp_solves = softened ? 2 : 1;
+  if (!ok) return fail(last_status_);
+  z = res_.x.head(n);
+  for (int i = 0; i < nt_; ++i) {
+    const TaskT& t = *sorted_[i];
+    const double r = t.residual(z);
+    LevelReport& rep = report_.levels[level_of_[i]];
+    rep.objective = std::sqrt(rep.objective * rep.objective + t.weight * t.weight * r * r);
+  }
+  report_.success = true;
+  return true;
+}
 
 }  // namespace quadctl::wbc

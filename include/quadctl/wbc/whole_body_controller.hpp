@@ -80,55 +80,7 @@ class WholeBodyController {
   const ModelT& model() const { return model_; }
 
   /// One solve. `data` must hold computeRobotTerms(model, data, q, v).
-  const Solution& solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v, const Reference& ref) {
-    Solution& s = sol_;
-    s.success = false;
-    s.contacts.set(ref.stance);
-    const ContactSet<kLegs>& cs = s.contacts;
-    const int n = cs.numVariables(nv);
-    report_.mode = cfg_.mode;
-    report_.num_variables = n;
-    report_.num_contacts = cs.count;
-    buildTasks(data, q, v, ref, cs);
-
-    std::array<const TaskT*, kTaskCount> list{};
-    for (int i = 0; i < kTaskCount; ++i) list[i] = &tasks_[i];
-    bool ok = false;
-    if (cfg_.mode == WbcMode::Weighted) {
-      weighted_.settings.level_ratio = cfg_.weighted_level_ratio;
-      weighted_.settings.hard_slack_weight = cfg_.weighted_hard_slack_weight;
-      weighted_.settings.qp = cfg_.qp;
-      ok = weighted_.solve(list.data(), kTaskCount, n, s.z, cs.mask());
-      report_.solver = weighted_.report();
-    } else {
-      hierarchy_.settings.rank_tolerance = cfg_.rank_tolerance;
-      hierarchy_.settings.feasibility_tolerance = cfg_.feasibility_tolerance;
-      hierarchy_.settings.multiplier_tolerance = cfg_.multiplier_tolerance;
-      hierarchy_.settings.defer_feasibility = cfg_.defer_feasibility;
-      hierarchy_.settings.qp = cfg_.qp;
-      ok = hierarchy_.solve(list.data(), kTaskCount, n, s.z, cs.mask());
-      report_.solver = hierarchy_.report();
-    }
-    ok = ok && s.z.allFinite();
-    s.vdot = s.z.head(nv);
-    for (int l = 0; l < kLegs; ++l)
-      s.force[l] = cs.stance[l] ? Vec3(s.z.template segment<3>(cs.forceColumn(nv, l))) : Vec3::Zero();
-    s.tau = jointTorques<ModelT>(data, cs, s.z);
-    ok = ok && s.tau.allFinite();
-    for (int i = 0; i < kTaskCount; ++i) {
-      const TaskT& t = tasks_[i];
-      TaskReport& r = report_.tasks[i];
-      r.active = t.enabled();
-      r.priority = t.priority;
-      r.rows_eq = t.rowsEq();
-      r.rows_in = t.rowsIn();
-      r.eq_residual = r.active ? t.equalityResidual(s.z) : 0.0;
-      r.in_violation = r.active ? t.inequalityViolation(s.z) : 0.0;
-    }
-    s.success = ok;
-    report_.success = ok;
-    return s;
-  }
+  const Solution& solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v, const Reference& ref);
 
   const Solution& solution() const { return sol_; }
   const Report& report() const { return report_; }
@@ -137,41 +89,7 @@ class WholeBodyController {
 
  private:
   void buildTasks(const Data<ModelT>& d, const ConfigVector& q, const TangentVector& v, const Reference& ref,
-                  const ContactSet<kLegs>& cs) {
-    const WbcGains& g = cfg_.gains;
-    const int n = cs.numVariables(nv);
-    for (int i = 0; i < kTaskCount; ++i) {
-      TaskT& t = tasks_[i];
-      t.priority = cfg_.tasks[i].priority;
-      t.weight = cfg_.tasks[i].weight;
-      if (t.priority < 0) {
-        t.resize(n, 0, 0);
-        continue;
-      }
-      switch (static_cast<TaskId>(i)) {
-        case TaskId::DynamicConsistency: dynamicConsistencyTask(d, cs, t); break;
-        case TaskId::TorqueLimits:
-          torqueLimitTask(d, cs, JointVector(cfg_.torque_limit_scale * model_.tau_max), t);
-          break;
-        case TaskId::ContactForceLimits: contactForceLimitTask(nv, cs, cfg_.mu, cfg_.f_min, cfg_.f_max, t); break;
-        case TaskId::ContactMotion: contactMotionTask(d, cs, t); break;
-        case TaskId::ComPosition:
-          comPositionTask(d, cs, ref.com_pos, ref.com_vel, ref.com_acc, g.com_kp, g.com_kd, t);
-          break;
-        case TaskId::BaseOrientation:
-          baseOrientationTask<ModelT>(d, cs, v, ref.R, ref.omega, ref.omega_dot, g.ori_kp, g.ori_kd, t);
-          break;
-        case TaskId::SwingFootPosition:
-          swingFootTask(d, cs, ref.foot_pos, ref.foot_vel, ref.foot_acc, g.swing_kp, g.swing_kd, t);
-          break;
-        case TaskId::ContactForceRegularisation: contactForceRegularisationTask(nv, cs, ref.force, t); break;
-        case TaskId::Posture:
-          postureTask<ModelT>(cs, q, v, cfg_.q_nominal, g.posture_kp, g.posture_kd, t);
-          break;
-        case TaskId::Count: break;
-      }
-    }
-  }
+                  const ContactSet<kLegs>& cs);
 
   ModelT model_;  // a copy: small, and the controller must not dangle
   Config cfg_;
@@ -181,5 +99,95 @@ class WholeBodyController {
   Solution sol_;
   Report report_;
 };
+
+template <class ModelT>
+void WholeBodyController<ModelT>::buildTasks(const Data<ModelT>& d, const ConfigVector& q, const TangentVector& v,
+                                             const Reference& ref, const ContactSet<kLegs>& cs) {
+  const WbcGains& g = cfg_.gains;
+  const int n = cs.numVariables(nv);
+  for (int i = 0; i < kTaskCount; ++i) {
+    TaskT& t = tasks_[i];
+    t.priority = cfg_.tasks[i].priority;
+    t.weight = cfg_.tasks[i].weight;
+    if (t.priority < 0) {
+      t.resize(n, 0, 0);
+      continue;
+    }
+    switch (static_cast<TaskId>(i)) {
+      case TaskId::DynamicConsistency: dynamicConsistencyTask(d, cs, t); break;
+      case TaskId::TorqueLimits:
+        torqueLimitTask(d, cs, JointVector(cfg_.torque_limit_scale * model_.tau_max), t);
+        break;
+      case TaskId::ContactForceLimits: contactForceLimitTask(nv, cs, cfg_.mu, cfg_.f_min, cfg_.f_max, t); break;
+      case TaskId::ContactMotion: contactMotionTask(d, cs, t); break;
+      case TaskId::ComPosition:
+        comPositionTask(d, cs, ref.com_pos, ref.com_vel, ref.com_acc, g.com_kp, g.com_kd, t);
+        break;
+      case TaskId::BaseOrientation:
+        baseOrientationTask<ModelT>(d, cs, v, ref.R, ref.omega, ref.omega_dot, g.ori_kp, g.ori_kd, t);
+        break;
+      case TaskId::SwingFootPosition:
+        swingFootTask(d, cs, ref.foot_pos, ref.foot_vel, ref.foot_acc, g.swing_kp, g.swing_kd, t);
+        break;
+      case TaskId::ContactForceRegularisation: contactForceRegularisationTask(nv, cs, ref.force, t); break;
+      case TaskId::Posture:
+        postureTask<ModelT>(cs, q, v, cfg_.q_nominal, g.posture_kp, g.posture_kd, t);
+        break;
+      case TaskId::Count: break;
+    }
+  }
+}
+
+template <class ModelT>
+auto WholeBodyController<ModelT>::solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v,
+                                        const Reference& ref) -> const Solution& {
+  Solution& s = sol_;
+  s.success = false;
+  s.contacts.set(ref.stance);
+  const ContactSet<kLegs>& cs = s.contacts;
+  const int n = cs.numVariables(nv);
+  report_.mode = cfg_.mode;
+  report_.num_variables = n;
+  report_.num_contacts = cs.count;
+  buildTasks(data, q, v, ref, cs);
+
+  std::array<const TaskT*, kTaskCount> list{};
+  for (int i = 0; i < kTaskCount; ++i) list[i] = &tasks_[i];
+  bool ok = false;
+  if (cfg_.mode == WbcMode::Weighted) {
+    weighted_.settings.level_ratio = cfg_.weighted_level_ratio;
+    weighted_.settings.hard_slack_weight = cfg_.weighted_hard_slack_weight;
+    weighted_.settings.qp = cfg_.qp;
+    ok = weighted_.solve(list.data(), kTaskCount, n, s.z, cs.mask());
+    report_.solver = weighted_.report();
+  } else {
+    hierarchy_.settings.rank_tolerance = cfg_.rank_tolerance;
+    hierarchy_.settings.feasibility_tolerance = cfg_.feasibility_tolerance;
+    hierarchy_.settings.multiplier_tolerance = cfg_.multiplier_tolerance;
+    hierarchy_.settings.defer_feasibility = cfg_.defer_feasibility;
+    hierarchy_.settings.qp = cfg_.qp;
+    ok = hierarchy_.solve(list.data(), kTaskCount, n, s.z, cs.mask());
+    report_.solver = hierarchy_.report();
+  }
+  ok = ok && s.z.allFinite();
+  s.vdot = s.z.head(nv);
+  for (int l = 0; l < kLegs; ++l)
+    s.force[l] = cs.stance[l] ? Vec3(s.z.template segment<3>(cs.forceColumn(nv, l))) : Vec3::Zero();
+  s.tau = jointTorques<ModelT>(data, cs, s.z);
+  ok = ok && s.tau.allFinite();
+  for (int i = 0; i < kTaskCount; ++i) {
+    const TaskT& t = tasks_[i];
+    TaskReport& r = report_.tasks[i];
+    r.active = t.enabled();
+    r.priority = t.priority;
+    r.rows_eq = t.rowsEq();
+    r.rows_in = t.rowsIn();
+    r.eq_residual = r.active ? t.equalityResidual(s.z) : 0.0;
+    r.in_violation = r.active ? t.inequalityViolation(s.z) : 0.0;
+  }
+  s.success = ok;
+  report_.success = ok;
+  return s;
+}
 
 }  // namespace quadctl::wbc
