@@ -35,3 +35,10 @@ if(TARGET quadctl::urdf AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tick_replay.cpp)
   target_link_libraries(tick_replay PRIVATE quadctl::urdf quadctl_bench_stack)
   target_compile_options(tick_replay PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native ${QUADCTL_AVX512_FALSE_POSITIVES})
 endif()
+
+# Smoke run of the replay (numbers are not checked: shared machines are noisy):
+# it must finish and never enter the safe mode.
+if(TARGET tick_replay AND QUADCTL_BUILD_TESTS)
+  add_test(NAME bench:tick_replay_smoke COMMAND tick_replay 300 20)
+  set_tests_properties(bench:tick_replay_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\"safe_mode_ticks\": 0,")
+endif()

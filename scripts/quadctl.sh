@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
 # quadctl's one entry point on a fresh Debian 12 machine (root or sudo).
-#   ./scripts/quadctl.sh demo   install packages, build, run the A1 Simbody demo
-#   ./scripts/quadctl.sh test   install packages, build (-Werror), run every test,
-#                               then the unit tests again under ASan + UBSan,
-#                               and the URDF fuzzer for a bounded time
+#   ./scripts/quadctl.sh demo   install packages, build the Simbody demo (GCC,
+#                               Release), run the paper's four experiments on
+#                               the A1 and plot them into build/demo/
+#   ./scripts/quadctl.sh test   install packages, then every test stage (what
+#                               CI runs, warnings are errors everywhere):
+#                                 1. GCC Release: Simbody demo, examples,
+#                                    simulation scenarios, downstream use
+#                                 2. Clang Release: unit tests, benchmarks,
+#                                    header self-containment and layering
+#                                 3. Clang Debug + AddressSanitizer + UBSan:
+#                                    unit tests
+#                                 4. libFuzzer on the URDF loader
 #   ./scripts/quadctl.sh deps   only install the Debian packages
 # Environment: BUILD_DIR (default ./build), JOBS (default nproc),
 #              FUZZ_SECONDS (default 30; 0 skips the fuzzer).
@@ -12,12 +20,13 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$here/build}"
 jobs="${JOBS:-$(nproc)}"
 
-packages=(build-essential cmake libeigen3-dev liburdfdom-dev doctest-dev libsimbody-dev
-          libbenchmark-dev python3-matplotlib clang)
+packages=(build-essential cmake libeigen3-dev liburdfdom-dev doctest-dev libsimbody-dev)
+test_packages=(clang libbenchmark-dev)
+demo_packages=(python3-matplotlib)
 
-deps() {
+install_packages() {
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "$@"; do
     dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then
@@ -29,40 +38,58 @@ deps() {
   fi
 }
 
-configure_release() {
-  cmake -S "$here" -B "$build/release" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON
-  cmake --build "$build/release" -j"$jobs"
-}
+t_start=$(date +%s)
+stage() { echo "== [$(( $(date +%s) - t_start )) s] $*"; }
+
+# Unit-test folders; "sim" (Simbody scenarios) runs in the GCC stage.
+unit_areas="spatial;model;dynamics;io;qp;planner;wbc;control;estimation"
+sanitizer_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1)
 
 demo() {
-  deps
-  configure_release
-  "$build/release/simbody_demo/quadctl_sim" --scenario all --out "$build/demo"
+  install_packages "${packages[@]}" "${demo_packages[@]}"
+  stage "build the Simbody demo (Release)"
+  cmake -S "$here" -B "$build/demo-build" -DCMAKE_BUILD_TYPE=Release \
+        -DQUADCTL_BUILD_TESTS=OFF -DQUADCTL_BUILD_BENCH=OFF
+  cmake --build "$build/demo-build" -j"$jobs" --target quadctl_sim
+  stage "run twist, turn, gaits and push on the A1"
+  "$build/demo-build/simbody_demo/quadctl_sim" --scenario all --out "$build/demo"
 }
 
 test_all() {
-  deps
-  echo "== Release build, -Wall -Wextra -Werror"
-  configure_release
-  echo "== all tests"
-  (cd "$build/release" && ctest --output-on-failure -j"$jobs")
-  echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
-  cmake -S "$here" -B "$build/asan" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DQUADCTL_WERROR=ON \
-        -DQUADCTL_SANITIZE=ON -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_BUILD_EXAMPLES=OFF \
-        -DQUADCTL_BUILD_SIMBODY_DEMO=OFF -DQUADCTL_HEADER_CHECK=OFF
-  cmake --build "$build/asan" -j"$jobs"
-  (cd "$build/asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-     ctest --output-on-failure -j"$jobs" -E '^(consumer|headers):')
+  install_packages "${packages[@]}" "${test_packages[@]}"
+
+  stage "1/4 GCC Release -Wall -Wextra -Werror: demo, examples, simulation tests, downstream use"
+  CC=gcc CXX=g++ cmake -S "$here" -B "$build/ci-gcc" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
+        -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_HEADER_CHECK=OFF "-DQUADCTL_TEST_AREAS=sim"
+  cmake --build "$build/ci-gcc" -j"$jobs"
+  (cd "$build/ci-gcc" && ctest --output-on-failure -j"$jobs")
+
+  stage "2/4 Clang Release -Wall -Wextra -Werror: unit tests, benchmarks, header checks"
+  CC=clang CXX=clang++ cmake -S "$here" -B "$build/ci-clang" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
+        -DQUADCTL_BUILD_SIMBODY_DEMO=OFF "-DQUADCTL_TEST_AREAS=$unit_areas;headers"
+  cmake --build "$build/ci-clang" -j"$jobs"
+  (cd "$build/ci-clang" && ctest --output-on-failure -j"$jobs" -E '^consumer:')
+
+  # -O0: half the compile time of -O1 under ASan, and the tests still take
+  # about a minute (the 10^6-step planner test builds at -O1 regardless).
+  stage "3/4 Clang Debug + AddressSanitizer + UndefinedBehaviorSanitizer: unit tests"
+  CC=clang CXX=clang++ cmake -S "$here" -B "$build/ci-asan" -DCMAKE_BUILD_TYPE=Debug \
+        "-DCMAKE_CXX_FLAGS_DEBUG=-O0 -gline-tables-only" -DQUADCTL_WERROR=ON -DQUADCTL_SANITIZE=ON \
+        -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_BUILD_EXAMPLES=OFF -DQUADCTL_BUILD_SIMBODY_DEMO=OFF \
+        "-DQUADCTL_TEST_AREAS=$unit_areas"
+  cmake --build "$build/ci-asan" -j"$jobs"
+  (cd "$build/ci-asan" && env "${sanitizer_env[@]}" ctest --output-on-failure -j"$jobs" -E '^consumer:')
+
   local secs="${FUZZ_SECONDS:-30}"
-  if [ "$secs" -gt 0 ] && command -v clang++ >/dev/null 2>&1 && [ -x "$here/tests/fuzz/run_fuzz.sh" ]; then
-    echo "== URDF loader fuzzer, ${secs} s"
-    "$here/tests/fuzz/run_fuzz.sh" "$build/fuzz" "$secs"
+  if [ "$secs" -gt 0 ]; then
+    stage "4/4 URDF loader fuzzer (libFuzzer + ASan + UBSan), ${secs} s"
+    CXX=clang++ "$here/tests/fuzz/run_fuzz.sh" "$build/fuzz" "$secs"
   fi
-  echo "== all test stages passed"
+  stage "all test stages passed"
 }
 
 case "${1:-}" in
-  deps) deps ;;
+  deps) install_packages "${packages[@]}" "${test_packages[@]}" "${demo_packages[@]}" ;;
   demo) demo ;;
   test) test_all ;;
   *) echo "usage: $0 {demo|test|deps}" >&2; exit 2 ;;

@@ -37,8 +37,9 @@ endfunction()
 
 find_package(Simbody 3.7 QUIET)
 
-set(QUADCTL_SKIP_TEST_AREAS "" CACHE STRING "Test folders to leave out (developer use)")
-foreach(area spatial model dynamics io qp planner wbc control estimation headers fuzz sim)
+set(QUADCTL_TEST_AREAS spatial model dynamics io qp planner wbc control estimation headers fuzz sim
+    CACHE STRING "Test folders to build (all by default; CI splits them between compilers)")
+foreach(area IN LISTS QUADCTL_TEST_AREAS)
   # sim: only with Simbody, urdfdom and the quadctl_sim demo (simbody_demo/, added after tests/).
   if(area STREQUAL "sim" AND NOT (Simbody_FOUND AND TARGET quadctl::urdf AND QUADCTL_BUILD_SIMBODY_DEMO
                                    AND EXISTS ${PROJECT_SOURCE_DIR}/simbody_demo/CMakeLists.txt))
@@ -47,7 +48,7 @@ foreach(area spatial model dynamics io qp planner wbc control estimation headers
   if(area STREQUAL "headers" AND NOT QUADCTL_HEADER_CHECK)
     continue()
   endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST QUADCTL_SKIP_TEST_AREAS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
 endforeach()
