@@ -1,8 +1,12 @@
 find_package(benchmark REQUIRED)
+# -march=native by default; set it empty for valgrind/callgrind, which does
+# not decode AVX-512 (SIGILL): cmake -DQUADCTL_BENCH_ARCH= ...
+set(QUADCTL_BENCH_ARCH "-march=native" CACHE STRING "Architecture flags of the benchmarks")
+separate_arguments(_bench_arch UNIX_COMMAND "${QUADCTL_BENCH_ARCH}")
 function(quadctl_add_bench name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE quadctl::quadctl benchmark::benchmark benchmark::benchmark_main)
-  target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native)
+  target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS} -O3 ${_bench_arch})
 endfunction()
 foreach(f IN ITEMS qp dynamics planner wbc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_${f}.cpp)
@@ -24,7 +28,7 @@ endif()
 # The A1 control stack, compiled once for bench_wbc and tick_replay.
 add_library(quadctl_bench_stack OBJECT a1_stack.cpp)
 target_link_libraries(quadctl_bench_stack PUBLIC quadctl::quadctl)
-target_compile_options(quadctl_bench_stack PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native ${QUADCTL_AVX512_FALSE_POSITIVES})
+target_compile_options(quadctl_bench_stack PRIVATE ${QUADCTL_WARNINGS} -O3 ${_bench_arch} ${QUADCTL_AVX512_FALSE_POSITIVES})
 if(TARGET bench_wbc)
   target_link_libraries(bench_wbc PRIVATE quadctl::urdf quadctl_bench_stack)
   target_compile_options(bench_wbc PRIVATE ${QUADCTL_AVX512_FALSE_POSITIVES})
@@ -33,7 +37,7 @@ endif()
 if(TARGET quadctl::urdf AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tick_replay.cpp)
   add_executable(tick_replay tick_replay.cpp)
   target_link_libraries(tick_replay PRIVATE quadctl::urdf quadctl_bench_stack)
-  target_compile_options(tick_replay PRIVATE ${QUADCTL_WARNINGS} -O3 -march=native ${QUADCTL_AVX512_FALSE_POSITIVES})
+  target_compile_options(tick_replay PRIVATE ${QUADCTL_WARNINGS} -O3 ${_bench_arch} ${QUADCTL_AVX512_FALSE_POSITIVES})
 endif()
 
 # Smoke run of the replay (numbers are not checked: shared machines are noisy):

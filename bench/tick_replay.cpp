@@ -46,7 +46,11 @@ int main(int argc, char** argv) {
   constexpr int S = control::kStageCount;
   std::vector<std::vector<double>> t(S + 1);  // + thread CPU time of the tick
   for (auto& v : t) v.reserve(static_cast<size_t>(ticks));
-  long qp_ticks = 0, safe_ticks = 0, backtracks = 0;
+  long qp_ticks = 0, safe_ticks = 0, backtracks = 0, worst_tick = -1;
+  double worst_cpu = -1.0;
+  std::vector<double> cpu_qp, cpu_no_qp;  // thread CPU time, ticks with / without a level QP
+  cpu_qp.reserve(static_cast<size_t>(ticks));
+  cpu_no_qp.reserve(static_cast<size_t>(ticks));
   long stance_hist[5] = {0, 0, 0, 0, 0};
   for (long k = 0; k < warmup + ticks; ++k) {
     const double time = 0.002 * static_cast<double>(k);
@@ -60,6 +64,12 @@ int main(int argc, char** argv) {
     const auto& dg = ctl.diagnostics();
     for (int s = 0; s < S; ++s) t[s].push_back(dg.stage_us[s]);
     t[S].push_back(1e6 * static_cast<double>(c1.tv_sec - c0.tv_sec) + 1e-3 * static_cast<double>(c1.tv_nsec - c0.tv_nsec));
+    const double cpu = t[S].back();
+    if (cpu > worst_cpu) {
+      worst_cpu = cpu;
+      worst_tick = k;
+    }
+    (dg.wbc.solver.qp_solves > 0 ? cpu_qp : cpu_no_qp).push_back(cpu);
     qp_ticks += dg.wbc.solver.qp_solves > 0;
     backtracks += dg.wbc.solver.backtracks;
     safe_ticks += dg.safe_mode;
@@ -69,6 +79,13 @@ int main(int argc, char** argv) {
               weighted ? "weighted" : "hierarchical", ticks, warmup);
   std::printf("  \"ticks_with_qp\": %ld,\n  \"backtracks\": %ld,\n  \"safe_mode_ticks\": %ld,\n", qp_ticks, backtracks,
               safe_ticks);
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::printf("  \"worst_tick\": %ld,\n  \"median_thread_cpu_with_qp\": %.3f,\n  \"median_thread_cpu_without_qp\": %.3f,\n",
+              worst_tick, median(cpu_qp), median(cpu_no_qp));
   std::printf("  \"stance_feet_histogram\": [%ld, %ld, %ld, %ld, %ld],\n", stance_hist[0], stance_hist[1],
               stance_hist[2], stance_hist[3], stance_hist[4]);
   std::printf("  \"stages_us\": {\n");
@@ -80,9 +97,10 @@ int main(int argc, char** argv) {
     std::sort(v.begin(), v.end());
     const double med = v.empty() ? 0.0 : v[v.size() / 2];
     const double p99 = v.empty() ? 0.0 : v[std::min(v.size() - 1, v.size() * 99 / 100)];
+    const double p999 = v.empty() ? 0.0 : v[std::min(v.size() - 1, v.size() * 999 / 1000)];
     const double mx = v.empty() ? 0.0 : v.back();
-    std::printf("    \"%s\": {\"mean\": %.3f, \"median\": %.3f, \"p99\": %.3f, \"max\": %.3f}%s\n",
-                s < S ? control::toString(static_cast<control::Stage>(s)) : "total_thread_cpu", mean, med, p99, mx,
+    std::printf("    \"%s\": {\"mean\": %.3f, \"median\": %.3f, \"p99\": %.3f, \"p99.9\": %.3f, \"max\": %.3f}%s\n",
+                s < S ? control::toString(static_cast<control::Stage>(s)) : "total_thread_cpu", mean, med, p99, p999, mx,
                 s < S ? "," : "");
   }
   std::printf("  }\n}\n");
