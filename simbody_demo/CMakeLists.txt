@@ -18,14 +18,6 @@ target_compile_options(quadctl_sim PRIVATE ${QUADCTL_WARNINGS} -UNDEBUG)
 target_compile_definitions(quadctl_sim PRIVATE
   QUADCTL_SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py")
 
-# The real controller (quadctl::Controller) when its header exists; the
-# fallback StandController is always built in.
-option(QUADCTL_SIM_WITH_CONTROLLER "Drive quadctl_sim with quadctl's Controller" ON)
-if(QUADCTL_SIM_WITH_CONTROLLER AND EXISTS ${PROJECT_SOURCE_DIR}/include/quadctl/control/controller.hpp
-   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include/quadctl_sim/quadctl_controller.hpp)
-  target_compile_definitions(quadctl_sim PRIVATE QUADCTL_SIM_HAVE_CONTROLLER)
-  target_sources(quadctl_sim PRIVATE a1_stack.cpp)
-  message(STATUS "quadctl_sim: using quadctl::Controller")
-else()
-  message(STATUS "quadctl_sim: quadctl::Controller not available, fallback stand controller only")
-endif()
+# quadctl's Controller drives the robot (a1_stack.cpp compiles it once);
+# the stand, planner-jt and limp controllers are for the harness's own tests.
+target_sources(quadctl_sim PRIVATE a1_stack.cpp)

@@ -23,16 +23,12 @@
 #include "quadctl_sim/scenarios.hpp"
 #include "quadctl_sim/planner_jt_controller.hpp"
 #include "quadctl_sim/stand_controller.hpp"
-#if __has_include("quadctl/control/controller.hpp") && defined(QUADCTL_SIM_HAVE_CONTROLLER)
 #include "quadctl_sim/quadctl_controller.hpp"
-#define QUADCTL_SIM_WITH_CONTROLLER 1
-#endif
-#ifdef QUADCTL_SIM_HAVE_CONTROLLER
+
 // The control stack is compiled in its own translation unit (a1_stack.cpp),
 // in parallel with this one.
 #include "quadctl/control/instantiate.hpp"
 QUADCTL_EXTERN_CONTROL_STACK(4, 3)
-#endif
 
 #ifndef QUADCTL_SIM_PLOT_SCRIPT
 #define QUADCTL_SIM_PLOT_SCRIPT "plot.py"
@@ -77,7 +73,6 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
   if (name == "stand") return std::make_unique<StandController<A1>>(model);
   if (name == "planner-jt") return std::make_unique<PlannerJtController<A1>>(model);
   if (name == "limp") return std::make_unique<StandController<A1>>(model, StandController<A1>::limp());
-#ifdef QUADCTL_SIM_WITH_CONTROLLER
   if (name == "quadctl") {
     QuadctlController<A1>::Config cfg;
     if (!QuadctlController<A1>::presetConfig(model, preset, cfg, ctrl_mu)) return nullptr;
@@ -85,7 +80,6 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
     if (ctrl_mu > 0) label += ", controller mu " + std::to_string(ctrl_mu);
     return std::make_unique<QuadctlController<A1>>(model, cfg, label + ")");
   }
-#endif
   return nullptr;
 }
 
@@ -152,13 +146,7 @@ int main(int argc, char** argv) {
     usage();
     return 2;
   }
-  if (controller_name.empty()) {
-#ifdef QUADCTL_SIM_WITH_CONTROLLER
-    controller_name = "quadctl";
-#else
-    controller_name = "stand";
-#endif
-  }
+  if (controller_name.empty()) controller_name = "quadctl";
 
   std::vector<std::string> names;
   if (scenario == "all") names = {"twist", "turn", "gaits", "push"};

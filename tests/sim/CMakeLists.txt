@@ -24,10 +24,7 @@ quadctl_sim_test(sim_fall_is_a_failure fall --scenario;stand;--controller;limp;-
 # The fallback controller stands 5 s, contact forces summing to m g within 2 %.
 quadctl_sim_test(sim_stand_fallback pass --scenario;stand;--controller;stand;--no-plots)
 
-# The paper's experiments, with quadctl's Controller (when it is built in).
-if(EXISTS ${PROJECT_SOURCE_DIR}/include/quadctl/control/controller.hpp
-   AND EXISTS ${PROJECT_SOURCE_DIR}/simbody_demo/include/quadctl_sim/quadctl_controller.hpp)
-  foreach(sc twist turn gaits push)
-    quadctl_sim_test(sim_${sc} pass --scenario;${sc};--controller;quadctl;--no-plots;--log-every;5)
-  endforeach()
-endif()
+# The paper's experiments, with quadctl's Controller.
+foreach(sc twist turn gaits push)
+  quadctl_sim_test(sim_${sc} pass --scenario;${sc};--controller;quadctl;--no-plots;--log-every;5)
+endforeach()
