@@ -21,7 +21,8 @@ build="${BUILD_DIR:-$here/build}"
 jobs="${JOBS:-$(nproc)}"
 
 packages=(build-essential cmake libeigen3-dev liburdfdom-dev doctest-dev libsimbody-dev)
-test_packages=(clang libbenchmark-dev)
+# clang-14 does not depend on its sanitizer / libFuzzer runtime: ask for it.
+test_packages=(clang libclang-rt-14-dev libbenchmark-dev)
 demo_packages=(python3-matplotlib)
 
 install_packages() {
