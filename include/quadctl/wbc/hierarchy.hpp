@@ -201,6 +201,26 @@ class HierarchicalSolver {
   }
 
   // ---- one level ---------------------------------------------------------------
+  /// Az_, bz_ = the weighted equality rows (z space) of levels p..q, m rows
+  /// in all; returns the largest row norm (the rank tolerance's scale).
+  double stackEqualities(int p, int q, int m) {
+    Az_.resize(m, n_);
+    bz_.resize(m);
+    int row = 0;
+    for (int j = p; j <= q; ++j)
+      for (int i = begin_[j]; i < end_[j]; ++i) {
+        const TaskT& t = *sorted_[i];
+        const int mi = t.rowsEq();
+        if (mi == 0) continue;
+        Az_.middleRows(row, mi) = t.weight * t.A;
+        bz_.segment(row, mi) = t.weight * t.b;
+        row += mi;
+      }
+    double scale = 0.0;
+    for (int i = 0; i < m; ++i) scale = std::max(scale, Az_.row(i).norm());
+    return scale;
+  }
+
   Step runLevel(int p) {
     LevelReport& rep = report_.levels[p];
     rep.priority = sorted_[begin_[p]]->priority;
@@ -209,7 +229,6 @@ class HierarchicalSolver {
     rep.free_before = r;
     // Stack the weighted equality rows (z space) and the own inequality rows.
     int m = 0, k = 0;
-    double scale = 0.0;
     for (int i = begin_[p]; i < end_[p]; ++i) {
       m += sorted_[i]->rowsEq();
       k += sorted_[i]->rowsIn();
@@ -229,21 +248,10 @@ class HierarchicalSolver {
       rep.status = LevelStatus::Failed;
       return Step::Fail;
     }
-    Az_.resize(m, n_);
-    bz_.resize(m);
-    int row = 0;
-    for (int i = begin_[p]; i < end_[p]; ++i) {
-      const TaskT& t = *sorted_[i];
-      const int mi = t.rowsEq();
-      if (mi == 0) continue;
-      Az_.middleRows(row, mi) = t.weight * t.A;
-      bz_.segment(row, mi) = t.weight * t.b;
-      row += mi;
-    }
-    for (int i = 0; i < m; ++i) scale = std::max(scale, Az_.row(i).norm());
+    const double scale = stackEqualities(p, p, m);
     // Own inequality rows go straight into the carried storage after ncar_.
     const int own0 = ncar_;
-    row = own0;
+    int row = own0;
     for (int i = begin_[p]; i < end_[p]; ++i) {
       const TaskT& t = *sorted_[i];
       for (int j = 0; j < t.rowsIn(); ++j, ++row) {
@@ -319,20 +327,7 @@ class HierarchicalSolver {
         k += sorted_[i]->rowsIn();
       }
     if (ncar_ + k > InTotalMax) return false;
-    Az_.resize(m, n_);
-    bz_.resize(m);
-    int row = 0;
-    double scale = 0.0;
-    for (int j = p; j <= q; ++j)
-      for (int i = begin_[j]; i < end_[j]; ++i) {
-        const TaskT& t = *sorted_[i];
-        const int mi = t.rowsEq();
-        if (mi == 0) continue;
-        Az_.middleRows(row, mi) = t.weight * t.A;
-        bz_.segment(row, mi) = t.weight * t.b;
-        row += mi;
-      }
-    for (int i = 0; i < m; ++i) scale = std::max(scale, Az_.row(i).norm());
+    const double scale = stackEqualities(p, q, m);
     const bool identity = identity_[p];
     if (identity)
       B_ = Az_;
@@ -348,7 +343,7 @@ class HierarchicalSolver {
     else
       zbar_.noalias() += Z_[p] * u_;
     // Own inequality rows of all merged levels: tentative, zero slack.
-    row = ncar_;
+    int row = ncar_;
     for (int j = p; j <= q; ++j)
       for (int i = begin_[j]; i < end_[j]; ++i) {
         const TaskT& t = *sorted_[i];
