@@ -7,7 +7,9 @@ include(doctest)
 add_library(quadctl_test_support OBJECT support/test_main.cpp support/alloc_counter.cpp support/a1_stack.cpp)
 target_link_libraries(quadctl_test_support PUBLIC quadctl::quadctl doctest::doctest)
 target_include_directories(quadctl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(quadctl_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+# _GLIBCXX_ASSERTIONS: std::array / std::vector indexing is bounds-checked in
+# every test (an out-of-range index aborts instead of reading garbage).
+target_compile_definitions(quadctl_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC _GLIBCXX_ASSERTIONS)
 target_compile_options(quadctl_test_support PRIVATE ${QUADCTL_WARNINGS})
 if(QUADCTL_SANITIZE)
   target_compile_options(quadctl_test_support PUBLIC

@@ -42,6 +42,11 @@ namespace quadctl::planner {
 enum class GaitType : int { Stand = 0, StaticWalk = 1, TrotWalk = 2, Trot = 3, TrotRun = 4 };
 inline constexpr int kGaitCount = 5;
 
+/// True for the enumerators of GaitType (a value cast from an integer may be none).
+constexpr bool isGaitType(GaitType g) {
+  return static_cast<int>(g) >= 0 && static_cast<int>(g) < kGaitCount;
+}
+
 inline const char* gaitName(GaitType g) {
   switch (g) {
     case GaitType::Stand: return "stand";
@@ -75,7 +80,13 @@ struct Gait {
   bool inStance(int leg, double theta) const { return !moving() || legCycle(leg, theta) >= 1.0 - duty; }
 };
 
-// ---- quadruped presets (legs FL, FR, RL, RR = 0..3), values for the A1 ----
+// ---- presets for any even leg count (values for the A1) ----
+// Legs are numbered in (left, right) pairs from front to rear: leg i is on
+// side i % 2 (0 left, 1 right) of pair i / 2, so a quadruped is FL, FR, RL,
+// RR and a hexapod L1, R1, L2, R2, L3, R3. With that numbering the trot's
+// diagonal pairs generalise to alternating groups (a hexapod's tripod) and
+// the static walk to a wave gait. Odd leg counts have no pairs: the presets
+// reject them at compile time (fill GaitSchedulerParams::gaits yourself).
 namespace gaits {
 /// All feet down.
 template <int Legs = 4>
@@ -87,57 +98,59 @@ Gait<Legs> stand() {
   g.min_stance_legs = Legs;
   return g;
 }
-/// One leg at a time in the lateral sequence RL, FL, RR, FR; D = 0.8 leaves
-/// four-foot phases of 0.05 T between swings, so >= 3 feet are always down.
-/// (The body reference does not shift the CoM over the support triangle --
-/// the paper has no such step; the force QP balances the 3-foot phases.)
+
+/// Wave gait: one leg at a time, each side from rear to front, left side
+/// first (the quadruped's lateral sequence RL, FL, RR, FR). The swing
+/// fraction 0.8 / Legs leaves all-feet-down phases of 0.2 T / Legs between
+/// swings, so at least Legs - 1 feet are always down. (The body reference
+/// does not shift the CoM over the support polygon -- the paper has no such
+/// step; the force QP balances the Legs - 1 foot phases.)
 template <int Legs = 4>
-Gait<Legs> staticWalk() {
-  static_assert(Legs == 4, "gait presets are for quadrupeds (FL, FR, RL, RR)");
+Gait<Legs> wave(double period = 1.0) {
+  static_assert(Legs >= 2 && Legs % 2 == 0, "the wave preset numbers legs in (left, right) pairs: even leg count");
+  constexpr int pairs = Legs / 2;
   Gait<Legs> g;
   g.type = GaitType::StaticWalk;
-  g.period = 1.0;
-  g.duty = 0.8;
-  g.offset = {0.25, 0.75, 0.0, 0.5};
-  g.min_stance_legs = 3;
+  g.period = period;
+  g.duty = 1.0 - 0.8 / Legs;
+  for (int i = 0; i < Legs; ++i) {
+    const int pair = i / 2, side = i % 2;
+    g.offset[i] = static_cast<double>(side * pairs + (pairs - 1 - pair)) / Legs;
+  }
+  g.min_stance_legs = Legs - 1;
   return g;
 }
-/// Diagonal pairs FL+RR / FR+RL, D = 0.6: four-foot phases between pair swings.
+
+/// Two alternating groups (leg i in group (pair + side) % 2): the trot's
+/// diagonal pairs on a quadruped, the tripod on a hexapod. Duty > 0.5 has
+/// all-feet-down phases, 0.5 exactly half the feet down, < 0.5 flight phases.
 template <int Legs = 4>
-Gait<Legs> trotWalk() {
-  static_assert(Legs == 4, "gait presets are for quadrupeds (FL, FR, RL, RR)");
+Gait<Legs> alternating(GaitType type, double period, double duty, int min_stance_legs) {
+  static_assert(Legs >= 2 && Legs % 2 == 0, "alternating groups need legs in (left, right) pairs: even leg count");
   Gait<Legs> g;
-  g.type = GaitType::TrotWalk;
-  g.period = 0.5;
-  g.duty = 0.6;
-  g.offset = {0.0, 0.5, 0.5, 0.0};
-  g.min_stance_legs = 2;
+  g.type = type;
+  g.period = period;
+  g.duty = duty;
+  for (int i = 0; i < Legs; ++i) g.offset[i] = ((i / 2 + i % 2) % 2) * 0.5;
+  g.min_stance_legs = min_stance_legs;
   return g;
 }
-/// Diagonal pairs, D = 0.5: exactly two feet down at all times.
+
+/// Static walk = the wave gait, D = 0.8 on a quadruped (>= 3 feet down).
 template <int Legs = 4>
-Gait<Legs> trot() {
-  static_assert(Legs == 4, "gait presets are for quadrupeds (FL, FR, RL, RR)");
-  Gait<Legs> g;
-  g.type = GaitType::Trot;
-  g.period = 0.4;
-  g.duty = 0.5;
-  g.offset = {0.0, 0.5, 0.5, 0.0};
-  g.min_stance_legs = 2;
-  return g;
-}
-/// Diagonal pairs, D = 0.4: two flight phases of 0.1 T per cycle.
+Gait<Legs> staticWalk() { return wave<Legs>(1.0); }
+/// Alternating groups, D = 0.6: all-feet phases between group swings.
 template <int Legs = 4>
-Gait<Legs> trotRun() {
-  static_assert(Legs == 4, "gait presets are for quadrupeds (FL, FR, RL, RR)");
-  Gait<Legs> g;
-  g.type = GaitType::TrotRun;
-  g.period = 0.4;
-  g.duty = 0.4;
-  g.offset = {0.0, 0.5, 0.5, 0.0};
-  g.min_stance_legs = 0;
-  return g;
-}
+Gait<Legs> trotWalk() { return alternating<Legs>(GaitType::TrotWalk, 0.5, 0.6, Legs / 2); }
+/// Alternating groups, D = 0.5: exactly half the feet down at all times.
+template <int Legs = 4>
+Gait<Legs> trot() { return alternating<Legs>(GaitType::Trot, 0.4, 0.5, Legs / 2); }
+/// Alternating groups, D = 0.4: two flight phases of 0.1 T per cycle.
+template <int Legs = 4>
+Gait<Legs> trotRun() { return alternating<Legs>(GaitType::TrotRun, 0.4, 0.4, 0); }
+/// The hexapod's tripod (L1, R2, L3 / R1, L2, R3), D = 0.5.
+template <int Legs = 6>
+Gait<Legs> tripod() { return trot<Legs>(); }
 }  // namespace gaits
 
 /// One leg's schedule after GaitScheduler::update().
@@ -154,7 +167,8 @@ struct LegSchedule {
 
 template <int Legs>
 struct GaitSchedulerParams {
-  /// Indexed by GaitType. For Legs != 4 fill them in (defaults: all stand).
+  /// Indexed by GaitType (gaits[k].type == GaitType(k)); the defaults are
+  /// the presets above for any even leg count.
   std::array<Gait<Legs>, kGaitCount> gaits;
   /// Auto selection on the commanded speed (m/s; the planner passes
   /// |v_xy| + turn_radius |w_z|) between the moving gaits StaticWalk..TrotRun:
@@ -169,18 +183,31 @@ struct GaitSchedulerParams {
   double liftoff_window = 0.25;  ///< fraction of the reference swing in which a late lift-off is still allowed
   double min_stance_time = 0.04;  ///< s a foot stays down after touch-down before it may lift again
 
+  /// The presets, for an even leg count.
   GaitSchedulerParams() {
+    static_assert(Legs % 2 == 0,
+                  "the gait presets number legs in (left, right) pairs; for an odd leg count "
+                  "define your own gaits (Gait<Legs>) and a GaitSchedulerParams without presets");
+    gaits = {gaits::stand<Legs>(), gaits::staticWalk<Legs>(), gaits::trotWalk<Legs>(), gaits::trot<Legs>(),
+             gaits::trotRun<Legs>()};
+  }
+  /// Your own gait table (any leg count), indexed by GaitType.
+  explicit GaitSchedulerParams(const std::array<Gait<Legs>, kGaitCount>& table) : gaits(table) {}
+
+  /// nullptr if usable, else what is wrong (checked by the scheduler's users
+  /// at configuration time; the scheduler itself never indexes out of range).
+  const char* check() const {
     for (int k = 0; k < kGaitCount; ++k) {
-      gaits[k] = gaits::stand<Legs>();
-      gaits[k].type = static_cast<GaitType>(k);
+      const Gait<Legs>& g = gaits[k];
+      if (static_cast<int>(g.type) != k) return "gaits[k].type must be GaitType(k)";
+      if (!(g.period > 0.0) || !std::isfinite(g.period)) return "gait period must be finite and > 0";
+      if (!(g.duty > 0.0 && g.duty <= 1.0)) return "gait duty factor must be in (0, 1]";
+      if (g.min_stance_legs < 0 || g.min_stance_legs > Legs) return "gait min_stance_legs must be in [0, Legs]";
+      for (double o : g.offset)
+        if (!(o >= 0.0 && o < 1.0)) return "gait offsets must be in [0, 1)";
     }
-    if constexpr (Legs == 4) {
-      gaits[0] = gaits::stand<4>();
-      gaits[1] = gaits::staticWalk<4>();
-      gaits[2] = gaits::trotWalk<4>();
-      gaits[3] = gaits::trot<4>();
-      gaits[4] = gaits::trotRun<4>();
-    }
+    if (gaits[0].moving()) return "gaits[Stand] must have duty 1";
+    return nullptr;
   }
 };
 
@@ -193,6 +220,7 @@ class GaitScheduler {
 
   /// All feet down, gait `g` (its clock set so the first lift-off is due now).
   void reset(GaitType g = GaitType::Stand) {
+    if (!isGaitType(g)) g = GaitType::Stand;
     for (auto& l : legs_) {
       l = LegSchedule();
       l.elapsed = p_.min_stance_time;  // feet start settled: free to lift at once
@@ -203,20 +231,24 @@ class GaitScheduler {
     dwell_ = 0.0;
     still_ = 0.0;
     switched_ = false;
+    forced_rejected_ = false;
     last_moving_ = GaitType::Trot;
     if (g != GaitType::Stand) switchTo(g);
     refreshOutputs();
   }
 
   /// Advance by dt. The gait is `forced` if given, else chosen from
-  /// commanded_speed (m/s, >= 0) with hysteresis and stop/start logic.
-  void update(double dt, double commanded_speed, std::optional<GaitType> forced = std::nullopt) {
+  /// commanded_speed (m/s, >= 0) with hysteresis and stop/start logic. A
+  /// forced value that is no GaitType enumerator (an integer cast) is
+  /// rejected: stand is used and forcedRejected() is set for this update.
+  void update(double dt, double commanded_speed, std::optional<GaitType> forced = std::nullopt) noexcept {
     if (!(dt > 0.0) || !std::isfinite(dt)) return;
     if (!std::isfinite(commanded_speed)) commanded_speed = 0.0;
     switched_ = false;
+    forced_rejected_ = forced && !isGaitType(*forced);
     for (auto& l : legs_) l.lifted_off = l.touched_down = false;
 
-    const GaitType want = forced ? *forced : select(dt, commanded_speed);
+    const GaitType want = forced_rejected_ ? GaitType::Stand : forced ? *forced : select(dt, commanded_speed);
     dwell_ += dt;
     {
       const Gait<Legs>& G = activeGait();
@@ -263,6 +295,7 @@ class GaitScheduler {
   const Gait<Legs>& activeGait() const { return p_.gaits[static_cast<int>(gait_)]; }
   double gaitClock() const { return theta_; }
   bool switched() const { return switched_; }  ///< the gait changed in the last update
+  bool forcedRejected() const { return forced_rejected_; }  ///< the last update's forced gait was invalid
   int stanceCount() const {
     int n = 0;
     for (const auto& l : legs_) n += l.stance ? 1 : 0;
@@ -359,6 +392,7 @@ class GaitScheduler {
   double dwell_ = 0.0;
   double still_ = 0.0;
   bool switched_ = false;
+  bool forced_rejected_ = false;
 };
 
 }  // namespace quadctl::planner

@@ -37,6 +37,7 @@ struct PlannerStatus {
   bool force_fallback = false;        ///< the contact-force QP failed; see force_source
   bool force_limits_active = false;   ///< the QP hit the friction pyramid or a normal-force bound
   bool gait_switched = false;         ///< the gait changed this tick
+  bool gait_rejected = false;         ///< the forced gait was no GaitType value; stand used
   ForceSource force_source = ForceSource::NoContact;
   qp::Status qp_status = qp::Status::Optimal;
   int qp_iterations = 0;
@@ -211,6 +212,7 @@ auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionComma
   st.force_fallback = fr.fallback();
   st.force_limits_active = fr.limits_active;
   st.gait_switched = gait_.switched();
+  st.gait_rejected = gait_.forcedRejected();
   st.force_source = fr.source;
   st.qp_status = fr.qp_status;
   st.qp_iterations = fr.qp_iterations;
