@@ -1,5 +1,5 @@
 if(TARGET quadctl::urdf)
-  quadctl_add_test(test_io test_io.cpp LIBS quadctl::urdf)
+  quadctl_add_test(test_io test_io.cpp test_go2.cpp LIBS quadctl::urdf)
 else()
   message(STATUS "quadctl: urdfdom not found, test_io not built")
 endif()
