@@ -5,6 +5,10 @@
 //               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
 //               [--preset {default,table2,table1,weighted}] [--ctrl-mu MU]
+//               [--plant NAME] [plant overrides, see usage()] [--kick MODE DIR IMPULSE]
+//
+// The plant defaults to `realistic` (plant.hpp): joint friction, damping,
+// rotor inertia and mass errors the controller's model does not have.
 //
 // Each scenario writes DIR/log.csv, DIR/metrics.json and (unless --no-plots)
 // PNG plots made by plot.py; with `all`, DIR/<scenario>/ for each and a
@@ -12,6 +16,7 @@
 // missed or the robot fell, 2 usage or runtime error.
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,7 +25,7 @@
 #include <vector>
 
 #include "quadctl/io/urdf.hpp"
-#include "quadctl_sim/scenarios.hpp"
+#include "quadctl_sim/runner.hpp"
 #include "quadctl_sim/planner_jt_controller.hpp"
 #include "quadctl_sim/stand_controller.hpp"
 #include "quadctl_sim/quadctl_controller.hpp"
@@ -46,7 +51,13 @@ void usage() {
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
                "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n"
-               "                   [--preset {default,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n");
+               "                   [--preset {default,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n"
+               "                   [--plant {realistic,ideal,envelope-low,envelope-high}] [--damping NMS] [--coulomb NM]\n"
+               "                   [--rotor-inertia KGM2] [--trunk-mass-scale F] [--leg-mass-scale F] [--payload KG]\n"
+               "                   [--payload-x M] [--payload-y M] [--latency TICKS] [--plant-seed N] [--link-sigma F]\n"
+               "                   [--tau-scale F] [--kick {stand,trot,walk} {left,right,front,back} IMPULSE_NS]\n"
+               "                   [--lenient-modes]\n"
+               "scenarios: twist, turn, gaits, push, stand, stiffness (and kick via --kick)\n");
 }
 
 bool makeDir(const std::string& d) {
@@ -89,6 +100,10 @@ int main(int argc, char** argv) {
   std::string scenario, out, controller_name, preset = "default";
   double ctrl_mu = 0.0;
   RunOptions opt;
+  plantPreset("realistic", opt.sim.plant);  // the default plant (plant.hpp)
+  std::vector<std::pair<std::string, std::string>> plant_overrides;
+  std::string kick_mode, kick_dir;
+  double kick_impulse = 0.0;
   bool plots = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -116,6 +131,21 @@ int main(int argc, char** argv) {
     else if (a == "--fixed-step") opt.sim.fixed_step = std::atof(next().c_str());
     else if (a == "--accuracy") opt.sim.accuracy = std::atof(next().c_str());
     else if (a == "--quiet") opt.verbose = false;
+    else if (a == "--plant") {
+      const std::string n = next();
+      if (!plantPreset(n, opt.sim.plant)) {
+        std::fprintf(stderr, "unknown plant preset %s (ideal, realistic, envelope-low, envelope-high)\n", n.c_str());
+        return 2;
+      }
+    } else if (a == "--damping" || a == "--coulomb" || a == "--rotor-inertia" || a == "--trunk-mass-scale" ||
+               a == "--leg-mass-scale" || a == "--payload" || a == "--payload-x" || a == "--payload-y" ||
+               a == "--latency" || a == "--plant-seed" || a == "--link-sigma" || a == "--tau-scale")
+      plant_overrides.emplace_back(a, next());
+    else if (a == "--kick") {  // --kick MODE DIRECTION IMPULSE
+      kick_mode = next();
+      kick_dir = next();
+      kick_impulse = std::atof(next().c_str());
+    } else if (a == "--lenient-modes") opt.strict_modes = false;
     else if (a == "--stiffness") opt.sim.contact.stiffness = std::atof(next().c_str());
     else if (a == "--dissipation") opt.sim.contact.dissipation = std::atof(next().c_str());
     else if (a == "--vt") opt.sim.contact.transition_velocity = std::atof(next().c_str());
@@ -142,6 +172,32 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // Per-parameter plant overrides apply on top of the preset, in order.
+  for (const auto& [k, v] : plant_overrides) {
+    PlantConfig& p = opt.sim.plant;
+    const double x = std::atof(v.c_str());
+    if (k == "--damping") p.damping = x;
+    else if (k == "--coulomb") p.coulomb = x;
+    else if (k == "--rotor-inertia") p.rotor_inertia = x;
+    else if (k == "--trunk-mass-scale") p.trunk_mass_scale = x;
+    else if (k == "--leg-mass-scale") p.leg_mass_scale = x;
+    else if (k == "--payload") p.payload_mass = x;
+    else if (k == "--payload-x") p.payload_offset.x() = x;
+    else if (k == "--payload-y") p.payload_offset.y() = x;
+    else if (k == "--latency") p.latency_ticks = std::atoi(v.c_str());
+    else if (k == "--plant-seed") p.seed = static_cast<unsigned>(std::atoi(v.c_str()));
+    else if (k == "--link-sigma") {
+      p.link_mass_sigma = x;
+      p.link_inertia_sigma = 2 * x;
+      p.link_com_sigma = 0.06 * x;
+    } else if (k == "--tau-scale") p.tau_scale = x;
+    if (!std::isfinite(x) || x < 0.0 || (k == "--trunk-mass-scale" && x <= 0.0)) {
+      std::fprintf(stderr, "%s: expected a finite value >= 0, got '%s'\n", k.c_str(), v.c_str());
+      return 2;
+    }
+    if (p.name.find('+') == std::string::npos) p.name += "+";
+  }
+  if (!kick_mode.empty()) scenario = "kick";
   if (scenario.empty() || out.empty()) {
     usage();
     return 2;
@@ -160,7 +216,12 @@ int main(int argc, char** argv) {
     bool all_pass = true;
     for (const auto& n : names) {
       Scenario sc;
-      if (!scenarioByName(n, sc)) {
+      if (n == "kick") {
+        if (!kickScenario(kick_mode, kick_dir, kick_impulse, sc)) {
+          std::fprintf(stderr, "--kick MODE DIRECTION IMPULSE: MODE stand|trot|walk, DIRECTION left|right|front|back\n");
+          return 2;
+        }
+      } else if (!scenarioByName(n, sc)) {
         std::fprintf(stderr, "unknown scenario %s\n", n.c_str());
         usage();
         return 2;
@@ -179,7 +240,8 @@ int main(int argc, char** argv) {
       RunOptions o = opt;
       o.out_dir = dir;
       if (o.verbose)
-        std::printf("[%s] %s (controller: %s, %.1f s)\n", n.c_str(), sc.description.c_str(), ctrl->name().c_str(),
+        std::printf("[%s] %s (controller: %s, plant: %s, %.1f s)\n", n.c_str(), sc.description.c_str(),
+                    ctrl->name().c_str(), o.sim.plant.name.c_str(),
                     o.duration > 0 ? std::min(o.duration, sc.duration) : sc.duration);
       std::fflush(stdout);
       RunResult r = runScenario(model, *ctrl, sc, o);

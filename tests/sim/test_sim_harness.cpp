@@ -7,7 +7,7 @@
 #include "quadctl/dynamics/center_of_mass.hpp"
 #include "quadctl/dynamics/kinematics.hpp"
 #include "quadctl/io/urdf.hpp"
-#include "quadctl_sim/scenarios.hpp"
+#include "quadctl_sim/runner.hpp"
 #include "quadctl_sim/stand_controller.hpp"
 #include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
@@ -77,7 +77,7 @@ TEST_CASE("joint torques saturate at the URDF effort limits after the PD sum") {
 
 TEST_CASE("q_des is advanced by v_des over the hold, PD evaluated continuously") {
   SimConfig cfg;
-  cfg.joint_damping = 0.0;
+  cfg.plant.damping = 0.0;
   Simulation<A1> sim(a1(), cfg);
   StandController<A1> c(a1());
   MotorCommand<12> cmd;

@@ -12,15 +12,18 @@
 // tick t_k and held until the next one; the PD part is evaluated
 // continuously, at every integrator evaluation, from the simulator's q and
 // qd (not frozen for the 2 ms of the control period).  Saturation is applied
-// to the sum, after the PD, whatever the controller asked.  An optional
-// viscous joint damping (URDF <dynamics damping>) is added after saturation:
-// it is a passive property of the gearbox, not of the driver.
+// to the sum, after the PD, whatever the controller asked, at the plant's
+// torque limit (effort limit and torque-speed line, plant.hpp).  The joint
+// friction of the plant (viscous + smooth Coulomb, plant.hpp) is added after
+// saturation: it is a passive property of the gearbox, not of the driver.
 //
 // Compile with -UNDEBUG (see simbody_robot.hpp).
 #include <Simbody.h>
 #include <Eigen/Core>
 #include <algorithm>
 #include <vector>
+
+#include "quadctl_sim/plant.hpp"
 
 namespace quadctl_sim {
 
@@ -46,8 +49,8 @@ class MotorForceImpl : public SimTK::Force::Custom::Implementation {
   using JV = Eigen::Matrix<double, NJ, 1>;
 
   MotorForceImpl(const SimTK::SimbodyMatterSubsystem& matter, std::vector<SimTK::MobilizedBodyIndex> joints,
-                 const JV& tau_max, double damping, bool advance_q_des)
-      : matter_(matter), joints_(std::move(joints)), tau_max_(tau_max), damping_(damping),
+                 const JV& tau_max, const PlantConfig& plant, bool advance_q_des)
+      : matter_(matter), joints_(std::move(joints)), tau_max_(tau_max), plant_(plant),
         advance_(advance_q_des) {}
 
   /// Latch a new command at time t0 (held until the next call).
@@ -62,12 +65,13 @@ class MotorForceImpl : public SimTK::Force::Custom::Implementation {
   /// Driver output of joint i at (q, qd, t): demanded (before saturation) and applied.
   void torque(int i, double q, double qd, double t, double& demanded, double& applied) const {
     if (!enabled_) {
-      demanded = applied = -damping_ * qd;
+      demanded = applied = plant_.frictionTorque(qd);
       return;
     }
     const double qdes = cmd_.q_des[i] + (advance_ ? cmd_.v_des[i] * (t - t0_) : 0.0);
     demanded = cmd_.tau_ff[i] + cmd_.kp[i] * (qdes - q) + cmd_.kd[i] * (cmd_.v_des[i] - qd);
-    applied = std::clamp(demanded, -tau_max_[i], tau_max_[i]) - damping_ * qd;
+    const double lim = plant_.torqueLimit(tau_max_[i], demanded, qd);
+    applied = std::clamp(demanded, -lim, lim) + plant_.frictionTorque(qd);
   }
 
   /// Both torque vectors at a state realised to Velocity.
@@ -94,7 +98,7 @@ class MotorForceImpl : public SimTK::Force::Custom::Implementation {
   const SimTK::SimbodyMatterSubsystem& matter_;
   std::vector<SimTK::MobilizedBodyIndex> joints_;
   JV tau_max_;
-  double damping_ = 0.0;
+  PlantConfig plant_;
   bool advance_ = true;
   bool enabled_ = true;
   MotorCommand<NJ> cmd_;

@@ -35,7 +35,8 @@ inline quadctl::Vec3 pushForceAt(const std::vector<Push>& pushes, double t) {
   return f;
 }
 
-/// Force::Custom: a world-frame force held on a station of one body.
+/// Force::Custom: a world-frame force held on a station of one body, and a
+/// world-frame torque on that body (the stiffness scenario's disturbance).
 class PushForceImpl : public SimTK::Force::Custom::Implementation {
  public:
   PushForceImpl(const SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBodyIndex body, SimTK::Vec3 station)
@@ -43,11 +44,15 @@ class PushForceImpl : public SimTK::Force::Custom::Implementation {
 
   void setForce(const quadctl::Vec3& f) { f_ = SimTK::Vec3(f.x(), f.y(), f.z()); }
   quadctl::Vec3 force() const { return quadctl::Vec3(f_[0], f_[1], f_[2]); }
+  void setTorque(const quadctl::Vec3& m) { m_ = SimTK::Vec3(m.x(), m.y(), m.z()); }
+  quadctl::Vec3 torque() const { return quadctl::Vec3(m_[0], m_[1], m_[2]); }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector&) const override {
+    const SimTK::MobilizedBody& b = matter_.getMobilizedBody(body_);
+    if (m_[0] != 0.0 || m_[1] != 0.0 || m_[2] != 0.0) b.applyBodyTorque(s, m_, bodyForces);
     if (f_[0] == 0.0 && f_[1] == 0.0 && f_[2] == 0.0) return;
-    matter_.getMobilizedBody(body_).applyForceToBodyPoint(s, station_, f_, bodyForces);
+    b.applyForceToBodyPoint(s, station_, f_, bodyForces);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
 
@@ -56,6 +61,7 @@ class PushForceImpl : public SimTK::Force::Custom::Implementation {
   SimTK::MobilizedBodyIndex body_;
   SimTK::Vec3 station_;
   SimTK::Vec3 f_ = SimTK::Vec3(0.0);
+  SimTK::Vec3 m_ = SimTK::Vec3(0.0);
 };
 
 }  // namespace quadctl_sim

@@ -30,6 +30,10 @@ struct SimbodyRobotOptions {
   bool gravity = true;
   bool contact = true;
   ContactParams contact_params;
+  /// Reflected rotor inertia per joint (kg m^2 at the joint; 0: no rotors),
+  /// modelled by geared rotor bodies (see plant.hpp).
+  double rotor_inertia = 0.0;
+  double gear_ratio = 9.1;
 };
 
 template <class ModelT>
@@ -44,6 +48,7 @@ class SimbodyRobot {
   SimTK::CompliantContactSubsystem contact;
   SimTK::MobilizedBody::Free base;
   std::vector<SimTK::MobilizedBody::Pin> joints;  ///< joint i moves body i
+  std::vector<SimTK::MobilizedBody::Pin> rotors;  ///< rotor of joint i (empty without rotor inertia)
 
   explicit SimbodyRobot(const ModelT& model, const SimbodyRobotOptions& opt = {})
       : matter(system), forces(system), tracker(system), contact(system, tracker), model_(model) {
@@ -59,6 +64,8 @@ class SimbodyRobot {
       const Transform X_BM(axisToZ, Vec3(0));
       joints.emplace_back(parent, X_PF, bodyOf(model.body_inertia[i]), X_BM);
     }
+    gear_ratio_ = opt.gear_ratio;
+    if (opt.rotor_inertia > 0.0) addRotors(model, opt.rotor_inertia, opt.gear_ratio);
     if (opt.gravity) Force::UniformGravity(forces, matter, toVec3(model.gravity));
     if (opt.contact) {
       const auto& c = opt.contact_params;
@@ -95,6 +102,7 @@ class SimbodyRobot {
       joints[i].setOneQ(s, 0, q[7 + i]);
       joints[i].setOneU(s, 0, v[6 + i]);
     }
+    for (size_t i = 0; i < rotors.size(); ++i) rotors[i].setOneU(s, 0, gear_ratio_ * v[6 + i]);
   }
 
   /// Read quadctl (q, v) from a Simbody state realised to Velocity.
@@ -149,7 +157,34 @@ class SimbodyRobot {
   }
 
  private:
+  // Rotor i: a pin in joint i's parent body at joint i's frame (same axis),
+  // inertia Ia / N^2 about the axis, u_rotor = N u_joint. Created after every
+  // joint so that the joints' q and u keep their indices. The rotor's mass
+  // (1 g) and transverse inertia are negligible; they only keep the body
+  // non-degenerate.
+  void addRotors(const ModelT& model, double Ia, double N) {
+    using namespace SimTK;
+    rotors.reserve(nj);
+    const double Ir = Ia / (N * N);
+    const Body::Rigid rotor_body(MassProperties(1e-3, Vec3(0), Inertia(Ir)));
+    for (int i = 0; i < nj; ++i) {
+      const int p = ModelT::parent(i);
+      MobilizedBody& parent = p < 0 ? static_cast<MobilizedBody&>(base) : static_cast<MobilizedBody&>(joints[p]);
+      const Rotation axisToZ(UnitVec3(toVec3(model.joint_axis[i])), ZAxis);
+      const auto& P = model.joint_placement[i];
+      rotors.emplace_back(parent, Transform(toRotation(P.R) * axisToZ, toVec3(P.p)), rotor_body, Transform());
+      Vector coef(3);
+      coef[0] = N;      // u_joint
+      coef[1] = -1.0;   // u_rotor
+      coef[2] = 0.0;
+      std::vector<MobilizedBodyIndex> bodies{joints[i].getMobilizedBodyIndex(), rotors.back().getMobilizedBodyIndex()};
+      std::vector<MobilizerUIndex> us{MobilizerUIndex(0), MobilizerUIndex(0)};
+      Constraint::SpeedCoupler(matter, new Function::Linear(coef), bodies, us);
+    }
+  }
+
   ModelT model_;
+  double gear_ratio_ = 1.0;
   std::vector<int> feet_surface_;
 };
 

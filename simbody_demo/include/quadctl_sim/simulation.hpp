@@ -43,6 +43,7 @@
 
 #include "quadctl/model/configuration.hpp"
 #include "quadctl_sim/motor.hpp"
+#include "quadctl_sim/plant.hpp"
 #include "quadctl_sim/push.hpp"
 #include "quadctl_sim/simbody_robot.hpp"
 
@@ -79,7 +80,7 @@ struct SimConfig {
   double fixed_step = 5e-4;      ///< s, SemiExplicitEuler2 only
   double control_dt = 0.002;     ///< s, controller period (500 Hz)
   bool advance_q_des = true;     ///< q_des advanced by v_des over the hold
-  double joint_damping = 0.01;   ///< N m s/rad, URDF <dynamics damping> (passive)
+  PlantConfig plant;             ///< what the controller's model leaves out (plant.hpp); default ideal
   double contact_threshold = 5.0;  ///< N, normal force for a measured contact
   double fall_height = 0.15;     ///< m, trunk origin height
   double fall_tilt = 1.0;        ///< rad, |roll| or |pitch|
@@ -130,13 +131,18 @@ class Simulation {
   using JV = typename ModelT::JointVector;
   using Command = MotorCommand<nj>;
 
-  Simulation(const ModelT& model, const SimConfig& cfg = SimConfig()) : model_(model), cfg_(cfg) {
+  /// `model` is the controller's model; the plant is built from it with the
+  /// errors of cfg.plant (plant.hpp).
+  Simulation(const ModelT& model, const SimConfig& cfg = SimConfig())
+      : model_(model), plant_model_(perturbedModel(model, cfg.plant)), cfg_(cfg) {
     SimbodyRobotOptions ro;
     ro.contact_params = cfg.contact;
-    robot_ = std::make_unique<SimbodyRobot<ModelT>>(model, ro);
+    ro.rotor_inertia = cfg.plant.rotor_inertia;
+    ro.gear_ratio = cfg.plant.gear_ratio;
+    robot_ = std::make_unique<SimbodyRobot<ModelT>>(plant_model_, ro);
     std::vector<SimTK::MobilizedBodyIndex> jidx;
     for (int i = 0; i < nj; ++i) jidx.push_back(robot_->joints[i].getMobilizedBodyIndex());
-    motor_ = new MotorForceImpl<nj>(robot_->matter, jidx, model.tau_max, cfg.joint_damping, cfg.advance_q_des);
+    motor_ = new MotorForceImpl<nj>(robot_->matter, jidx, model.tau_max, cfg.plant, cfg.advance_q_des);
     SimTK::Force::Custom(robot_->forces, motor_);  // the subsystem owns the implementation
     push_ = new PushForceImpl(robot_->matter, robot_->base.getMobilizedBodyIndex(),
                               SimbodyRobot<ModelT>::toVec3(model.base_inertia.c));
@@ -148,6 +154,9 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   const ModelT& model() const { return model_; }
+  /// The rigid bodies Simbody integrates (model() with the plant's mass errors).
+  const ModelT& plantModel() const { return plant_model_; }
+  double plantMass() const { return plant_model_.totalMass(); }
   const SimConfig& config() const { return cfg_; }
   SimbodyRobot<ModelT>& robot() { return *robot_; }
   const SimTK::Integrator& integrator() const { return *integ_; }
@@ -171,6 +180,7 @@ class Simulation {
     robot_->setState(s, q, v);
     s.setTime(0.0);
     motor_->setCommand(cmd0, 0.0);
+    pending_.assign(static_cast<size_t>(std::max(0, cfg_.plant.latency_ticks)), cmd0);
     push_->setForce(quadctl::Vec3::Zero());
     switch (cfg_.integrator) {
       case IntegratorType::CPodes:
@@ -219,9 +229,16 @@ class Simulation {
   double time() const { return integ_->getState().getTime(); }
   long ticks() const { return tick_; }
 
-  /// Latch a new motor command at the current time.
+  /// Latch a new motor command at the current time; with latency_ticks = n
+  /// the driver applies the command given n ticks earlier.
   void setCommand(const Command& c) {
-    motor_->setCommand(c, time());
+    if (pending_.empty()) {
+      motor_->setCommand(c, time());
+    } else {
+      motor_->setCommand(pending_.front(), time());
+      pending_.erase(pending_.begin());
+      pending_.push_back(c);
+    }
     integ_->updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
     measured_ = false;
   }
@@ -231,6 +248,14 @@ class Simulation {
   void setPushForce(const quadctl::Vec3& f) {
     if ((f - push_->force()).norm() == 0.0) return;
     push_->setForce(f);
+    integ_->updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+    measured_ = false;
+  }
+
+  /// Hold a world-frame torque on the trunk from now until changed.
+  void setTrunkTorque(const quadctl::Vec3& m) {
+    if ((m - push_->torque()).norm() == 0.0) return;
+    push_->setTorque(m);
     integ_->updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
     measured_ = false;
   }
@@ -338,7 +363,9 @@ class Simulation {
   }
 
   ModelT model_;
+  ModelT plant_model_;
   SimConfig cfg_;
+  std::vector<Command> pending_;  // commands not applied yet (latency)
   std::unique_ptr<SimbodyRobot<ModelT>> robot_;
   MotorForceImpl<nj>* motor_ = nullptr;  // owned by the force subsystem
   PushForceImpl* push_ = nullptr;        // owned by the force subsystem

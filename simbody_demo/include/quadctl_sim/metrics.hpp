@@ -1,0 +1,202 @@
+#pragma once
+// ScenarioMetrics: what a run measured. The runner (runner.hpp) hands it
+// one TickSample per control tick (ground truth, the controller's
+// references and flags); finish() turns the accumulators into the named
+// metrics of metrics.json. Every metric is taken over scenario time ts >= 0
+// (after the settle).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "quadctl/spatial/so3.hpp"
+#include "quadctl_sim/controller_interface.hpp"
+#include "quadctl_sim/scenarios.hpp"
+
+namespace quadctl_sim {
+
+/// One tick as the metrics see it.
+template <int L>
+struct TickSample {
+  double t = 0, ts = 0;
+  quadctl::Vec3 base_pos = quadctl::Vec3::Zero();
+  quadctl::Mat3 R = quadctl::Mat3::Identity();
+  quadctl::Vec3 rpy = quadctl::Vec3::Zero();  ///< roll, pitch and unwrapped yaw
+  quadctl::Vec3 rpy_ref = quadctl::Vec3::Zero();
+  quadctl::Vec3 e_ori = quadctl::Vec3::Zero();  ///< Log(R_ref^T R)
+  double v_fwd = 0, v_lat = 0, yaw_rate = 0;    ///< heading frame, body yaw rate
+  double height = 0, height_ref = 0;
+  double fz_sum = 0;
+  double torque_ratio = 0;  ///< max |tau demanded| / tau_max
+  bool saturated = false;
+  std::array<quadctl::Vec3, L> foot_pos{};
+  VelocityCommand command;
+  int gait = 0;
+  bool qp_failed = false, safe_mode = false, command_finite = true;
+  double ctrl_time = 0;
+  std::array<double, kMaxStages> stage_time{};
+};
+
+template <int L>
+class ScenarioMetrics {
+ public:
+  ScenarioMetrics(const Scenario& sc, const std::vector<Push>& pushes, double mg)
+      : sc_(sc), pushes_(pushes), mg_(mg), dist_at_return_(pushes.size(), NAN), last_far_(pushes.size(), NAN),
+        torque_defl_(sc.torques.size(), quadctl::Vec3::Zero()), torque_n_(sc.torques.size(), 0),
+        R_before_(sc.torques.size(), quadctl::Mat3::Identity()) {}
+
+  void add(const TickSample<L>& s) {
+    if (!s.command_finite) ++bad_cmd_;
+    if (s.ts < -1e-9) return;
+    if (!have_start_) {
+      p_start_ = s.base_pos;
+      foot_start_ = s.foot_pos;
+      have_start_ = true;
+    }
+    ++n_;
+    const double oe = s.e_ori.norm();
+    ori_max_ = std::max(ori_max_, oe);
+    ori_sq_ += oe * oe;
+    for (int a = 0; a < 3; ++a) {
+      ori_axis_max_[a] = std::max(ori_axis_max_[a], std::abs(s.e_ori[a]));
+      amp_ref_[a] = std::max(amp_ref_[a], std::abs(s.rpy_ref[a]));
+      amp_meas_[a] = std::max(amp_meas_[a], std::abs(s.rpy[a]));
+    }
+    const double ef = s.command.lin.x() - s.v_fwd, el = s.command.lin.y() - s.v_lat, ey = s.command.ang.z() - s.yaw_rate;
+    fwd_sq_ += ef * ef;
+    lat_sq_ += el * el;
+    yaw_sq_ += ey * ey;
+    const double he = std::abs(s.height - s.height_ref);
+    h_all_ = std::max(h_all_, he);
+    if (s.gait != 4) h_ = std::max(h_, he);  // trot-run has a flight phase
+    tr_ = std::max(tr_, s.torque_ratio);
+    sat_ += s.saturated ? 1 : 0;
+    gaits_.insert(s.gait);
+    qp_fail_ += s.qp_failed ? 1 : 0;
+    safe_ += s.safe_mode ? 1 : 0;
+    if (s.ts >= 0.5) {
+      const double e = std::abs(s.fz_sum - mg_) / mg_;
+      fz_max_ = std::max(fz_max_, e);
+      fz_sum_ += e;
+      ++fz_n_;
+    }
+    ctrl_sum_ += s.ctrl_time;
+    ctrl_max_ = std::max(ctrl_max_, s.ctrl_time);
+    for (int i = 0; i < kMaxStages; ++i) stage_sum_[i] += s.stage_time[i];
+    const double dist = (s.base_pos.template head<2>() - p_start_.template head<2>()).norm();
+    max_dev_ = std::max(max_dev_, dist);
+    last_dist_ = dist;
+    for (size_t i = 0; i < pushes_.size(); ++i) {
+      const double tk = pushes_[i].start;
+      const double tend = i + 1 < pushes_.size() ? pushes_[i + 1].start : 1e10;
+      if (s.t >= tk && s.t < tend && dist > sc_.max_return_distance) last_far_[i] = s.t - tk;
+      if (std::isnan(dist_at_return_[i]) && s.t >= tk + sc_.return_window - 1e-9) dist_at_return_[i] = dist;
+    }
+    if (sc_.gait == 0)
+      for (int l = 0; l < L; ++l)
+        slip_ = std::max(slip_, (s.foot_pos[l] - foot_start_[l]).template head<2>().norm());
+    for (size_t i = 0; i < sc_.torques.size(); ++i) {
+      const TorqueStep& st = sc_.torques[i];
+      if (s.ts < st.start) R_before_[i] = s.R;  // last attitude before the step
+      const double end = st.start + st.duration;
+      if (s.ts >= end - st.measure && s.ts < end) {
+        torque_defl_[i] += quadctl::logSO3(R_before_[i].transpose() * s.R);
+        ++torque_n_[i];
+      }
+    }
+  }
+
+  /// The named metrics; `full` is false for a run shortened by --duration.
+  void finish(std::map<std::string, double>& M, double settle, double duration) const {
+    const double nw = std::max<long>(1, n_);
+    M["max_orientation_error_rad"] = ori_max_;
+    M["rms_orientation_error_rad"] = std::sqrt(ori_sq_ / nw);
+    M["max_orientation_error_x_rad"] = ori_axis_max_[0];
+    M["max_orientation_error_y_rad"] = ori_axis_max_[1];
+    M["max_orientation_error_z_rad"] = ori_axis_max_[2];
+    M["ref_amplitude_roll_rad"] = amp_ref_[0];
+    M["ref_amplitude_pitch_rad"] = amp_ref_[1];
+    M["ref_amplitude_yaw_rad"] = amp_ref_[2];
+    M["amplitude_roll_rad"] = amp_meas_[0];
+    M["amplitude_pitch_rad"] = amp_meas_[1];
+    M["amplitude_yaw_rad"] = amp_meas_[2];
+    M["rms_velocity_error_mps"] = std::sqrt((fwd_sq_ + lat_sq_) / nw);
+    M["rms_forward_speed_error_mps"] = std::sqrt(fwd_sq_ / nw);
+    M["rms_lateral_speed_error_mps"] = std::sqrt(lat_sq_ / nw);
+    M["rms_yaw_rate_error_radps"] = std::sqrt(yaw_sq_ / nw);
+    M["max_height_error_m"] = h_;
+    M["max_height_error_all_gaits_m"] = h_all_;
+    M["max_torque_ratio"] = tr_;
+    M["saturated_tick_fraction"] = sat_ / nw;
+    M["qp_failures"] = static_cast<double>(qp_fail_);
+    M["safe_mode_ticks"] = static_cast<double>(safe_);
+    M["non_finite_commands"] = static_cast<double>(bad_cmd_);
+    M["max_force_sum_error"] = fz_n_ ? fz_max_ : NAN;
+    M["mean_force_sum_error"] = fz_n_ ? fz_sum_ / fz_n_ : NAN;
+    M["ctrl_time_mean_ms"] = 1e3 * ctrl_sum_ / nw;
+    M["ctrl_time_max_ms"] = 1e3 * ctrl_max_;
+    M["max_deviation_m"] = max_dev_;
+    M["base_drift_m"] = have_start_ ? last_dist_ : NAN;
+    if (sc_.gait == 0) M["max_foot_slip_m"] = slip_;
+    if (!pushes_.empty()) {
+      // A kick whose return window ends after a run shortened by --duration is
+      // not evaluated; in a full run every kick is (NaN, e.g. after a fall, fails).
+      double rd = 0, rt = 0, imp = 1e10;
+      int evaluated = 0;
+      for (size_t i = 0; i < pushes_.size(); ++i) {
+        imp = std::min(imp, pushes_[i].impulse());
+        if (pushes_[i].start + sc_.return_window > settle + duration + 1e-9) continue;
+        ++evaluated;
+        rd = std::max(rd, std::isnan(dist_at_return_[i]) ? INFINITY : dist_at_return_[i]);
+        rt = std::max(rt, std::isnan(last_far_[i]) ? 0.0 : last_far_[i]);
+      }
+      M["return_distance_m"] = evaluated ? rd : NAN;
+      M["pushes_evaluated"] = evaluated;
+      M["return_time_s"] = rt;
+      M["push_impulse_Ns"] = imp;
+      M["pushes"] = static_cast<double>(pushes_.size());
+    }
+    static const char* axis[3] = {"roll", "pitch", "yaw"};
+    for (size_t i = 0; i < sc_.torques.size(); ++i) {
+      const TorqueStep& st = sc_.torques[i];
+      const int a = st.axis;
+      const double defl = torque_n_[i] ? torque_defl_[i][a] / torque_n_[i] : NAN;
+      M[std::string("deflection_") + axis[a] + "_rad"] = defl;
+      M[std::string("stiffness_") + axis[a] + "_Nm_per_rad"] =
+          torque_n_[i] && std::abs(defl) > 1e-9 ? st.torque[a] / defl : (torque_n_[i] ? INFINITY : NAN);
+    }
+  }
+
+  const std::set<int>& gaitsSeen() const { return gaits_; }
+  const std::array<double, kMaxStages>& stageSum() const { return stage_sum_; }
+  long samples() const { return n_; }
+
+ private:
+  const Scenario& sc_;
+  std::vector<Push> pushes_;
+  double mg_;
+  long n_ = 0;
+  double ori_max_ = 0, ori_sq_ = 0;
+  std::array<double, 3> ori_axis_max_{0, 0, 0}, amp_ref_{0, 0, 0}, amp_meas_{0, 0, 0};
+  double fwd_sq_ = 0, lat_sq_ = 0, yaw_sq_ = 0;
+  double h_ = 0, h_all_ = 0, tr_ = 0;
+  long sat_ = 0, qp_fail_ = 0, safe_ = 0, bad_cmd_ = 0;
+  std::set<int> gaits_;
+  double fz_max_ = 0, fz_sum_ = 0;
+  long fz_n_ = 0;
+  double ctrl_sum_ = 0, ctrl_max_ = 0;
+  std::array<double, kMaxStages> stage_sum_{};
+  quadctl::Vec3 p_start_ = quadctl::Vec3::Zero();
+  std::array<quadctl::Vec3, L> foot_start_{};
+  bool have_start_ = false;
+  double max_dev_ = 0, last_dist_ = 0, slip_ = 0;
+  std::vector<double> dist_at_return_, last_far_;
+  std::vector<quadctl::Vec3> torque_defl_;
+  std::vector<long> torque_n_;
+  std::vector<quadctl::Mat3> R_before_;
+};
+
+}  // namespace quadctl_sim
