@@ -176,6 +176,7 @@ class Solver {
   }
   int saved_q_ = 0;
   void fillResult(ResultType& r, Status s) noexcept;
+  bool unboundedRay() noexcept;  // d_ = unit (x_ - xs_) if it is a direction of unbounded descent
 };
 
 // =============================================================================
@@ -565,9 +566,10 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
   r.warm_started = warm;
 
   // Proximal refinement: removes the bias of the regularisation.
-  bool restored = false;
+  bool restored = false, converged = true;
   if (st == Status::Optimal && eps_ > 0.0) {
     double prev_change = 0.0;
+    converged = settings.refinement_steps <= 0;
     for (int k = 0; k < settings.refinement_steps; ++k) {
       saveState();
       saved_q_ = q_;
@@ -594,8 +596,15 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
       const double change = (x_ - xs_).template lpNorm<Eigen::Infinity>();
       const double rho = k == 0 ? change / xn : (prev_change > 0.0 ? change / prev_change : 0.0);
       prev_change = change;
-      if (change * rho <= settings.refinement_tol * xn) break;
+      if (change * rho <= settings.refinement_tol * xn) {
+        converged = true;
+        break;
+      }
     }
+    // Passes that keep moving by the same step along a flat descent
+    // direction are the signature of an unbounded problem: check that the
+    // last step is a certificate (see status.hpp).
+    if (!converged && !restored && unboundedRay()) st = Status::Unbounded;
   }
   if (st == Status::Optimal && !restored) {  // multipliers from the factorisation
     workingSetU();
@@ -603,6 +612,7 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
       if (act_type_[k] != kEq && u_[k] < 0.0) u_[k] = 0.0;
   }
   fillResult(r, st);
+  if (st == Status::Unbounded) r.ray = d_;
   // Store the active set for the next warm start.
   warm_count_ = 0;
   if (st == Status::Optimal) {
@@ -617,8 +627,34 @@ Status Solver<NMax, MEqMax, MInMax>::solve(const ProblemType& p, ResultType& r) 
 }
 
 template <int NMax, int MEqMax, int MInMax>
+bool Solver<NMax, MEqMax, MInMax>::unboundedRay() noexcept {
+  const ProblemType& p = *p_;
+  d_ = x_ - xs_;
+  const double dn = d_.norm();
+  if (!(dn > 0.0) || !std::isfinite(dn)) return false;
+  d_ /= dn;
+  // Flat: curvature along d far below eps (curvature lambda makes the passes
+  // contract by eps / (lambda + eps); a bounded problem's slow direction has
+  // lambda ~ eps or more), or at the round-off of H d.
+  const double hmax = p.H.diagonal().cwiseAbs().maxCoeff();
+  w_.noalias() = p.H * d_;
+  const double flat = std::max(1e-3 * eps_, 64.0 * std::numeric_limits<double>::epsilon() * hmax);
+  if (w_.template lpNorm<Eigen::Infinity>() > flat) return false;
+  // Descent, clearly above the round-off of g.
+  if (!(p.g.dot(d_) < -1e-6 * p.g.norm())) return false;
+  for (int i = 0; i < meq_; ++i)
+    if (std::abs(p.A.row(i).dot(d_)) > ftol_ * std::max(1.0, eqscale_[i])) return false;
+  for (int i = 0; i < min_; ++i) {
+    const double c = p.C.row(i).dot(d_), tol = ftol_ * std::max(1.0, rowscale_[i]);
+    if ((p.u[i] < kInf && c > tol) || (p.l[i] > -kInf && c < -tol)) return false;
+  }
+  return true;
+}
+
+template <int NMax, int MEqMax, int MInMax>
 void Solver<NMax, MEqMax, MInMax>::fillResult(ResultType& r, Status s) noexcept {
   r.status = s;
+  r.ray.resize(0);
   r.iterations = iter_;
   r.active.fill(0);
   r.num_active = 0;
