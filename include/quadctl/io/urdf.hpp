@@ -22,7 +22,7 @@
 //     given in the joint frame); body_inertia[i] is the link <inertial>
 //     (origin xyz and rpy applied, tensor rotated) plus every fixed child.
 //   * Limits: revolute lower/upper -> q_min/q_max; velocity -> v_max;
-//     effort -> tau_max.  Continuous joints keep q_min/q_max = -/+1e10
+//     effort -> tau_max; <dynamics damping friction> -> damping / friction.  Continuous joints keep q_min/q_max = -/+1e10
 //     (Model's "unbounded"), and v_max/tau_max too when they have no <limit>.
 //
 // Leg discovery
@@ -146,7 +146,7 @@ inline std::mutex& parseMutex() {
   return m;
 }
 
-inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+inline std::string inQuotes(const std::string& s) { return "'" + s + "'"; }
 
 // ---- guards run before urdfdom ----------------------------------------------
 
@@ -226,11 +226,11 @@ inline void checkJointGraph(const std::string& xml) {
     if (!pn || !cn) continue;  // urdfdom reports those
     const std::string joint = jn ? jn : "", parent = pn, child = cn;
     if (parent == child)
-      throw UrdfError("joint " + quoted(joint) + " has link " + quoted(child) + " as both parent and child");
+      throw UrdfError("joint " + inQuotes(joint) + " has link " + inQuotes(child) + " as both parent and child");
     auto ins = parent_of.emplace(child, std::make_pair(joint, parent));
     if (!ins.second)
-      throw UrdfError("link " + quoted(child) + " is the child of two joints, " +
-                      quoted(ins.first->second.first) + " and " + quoted(joint) + " (not a tree)");
+      throw UrdfError("link " + inQuotes(child) + " is the child of two joints, " +
+                      inQuotes(ins.first->second.first) + " and " + inQuotes(joint) + " (not a tree)");
   }
   // Every link has at most one parent: follow parents, a repeat is a loop.
   std::map<std::string, int> state;  // 1: on the current path, 2: done
@@ -240,7 +240,7 @@ inline void checkJointGraph(const std::string& xml) {
     while (true) {
       int& st = state[cur];
       if (st == 2) break;
-      if (st == 1) throw UrdfError("joints form a loop through link " + quoted(cur) + " (not a tree)");
+      if (st == 1) throw UrdfError("joints form a loop through link " + inQuotes(cur) + " (not a tree)");
       st = 1;
       path.push_back(cur);
       auto it = parent_of.find(cur);
@@ -326,7 +326,7 @@ inline Vec3 principalMoments(const Mat3& I) {
 inline Inertia linkInertia(const urdf::Link& link) {
   if (!link.inertial) return Inertia();
   const urdf::Inertial& in = *link.inertial;
-  const std::string who = "link " + quoted(link.name);
+  const std::string who = "link " + inQuotes(link.name);
   const double vals[7] = {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz};
   for (double v : vals)
     if (!finite(v)) throw UrdfError(who + ": non-finite number in <inertial>");
@@ -398,6 +398,7 @@ struct JointInfo {
   Vec3 axis = Vec3::UnitZ();
   Inertia body;   ///< body moved by the joint, in the joint frame
   double q_min = -1e10, q_max = 1e10, v_max = 1e10, tau_max = 1e10;
+  double damping = 0.0, friction = 0.0;  // <dynamics>
 };
 
 struct LegInfo {
@@ -420,7 +421,7 @@ struct RobotInfo {
 
 /// Per-joint checks independent of where the joint sits in the tree.
 inline void checkJoint(const urdf::Joint& j) {
-  const std::string who = "joint " + quoted(j.name);
+  const std::string who = "joint " + inQuotes(j.name);
   if (j.type == urdf::Joint::FIXED) {
     toSE3(j.parent_to_joint_origin_transform, who);
     return;
@@ -452,7 +453,7 @@ inline void checkJoint(const urdf::Joint& j) {
 inline const urdf::Link& childOf(const urdf::ModelInterface& m, const urdf::Joint& j) {
   auto it = m.links_.find(j.child_link_name);
   if (it == m.links_.end() || !it->second)
-    throw UrdfError("joint " + quoted(j.name) + ": child link " + quoted(j.child_link_name) +
+    throw UrdfError("joint " + inQuotes(j.name) + ": child link " + inQuotes(j.child_link_name) +
                     " not found");
   return *it->second;
 }
@@ -490,24 +491,24 @@ inline Cluster rigidCluster(const urdf::ModelInterface& m, const urdf::Link& sta
       if (!crossed.insert(&j).second) continue;
       const urdf::Link& c = childOf(m, j);
       if (!visited.insert(&c).second)
-        throw UrdfError("link " + quoted(c.name) + " is reached twice (not a tree)");
-      stack.push_back({&c, cur.pose * toSE3(j.parent_to_joint_origin_transform, "joint " + quoted(j.name))});
+        throw UrdfError("link " + inQuotes(c.name) + " is reached twice (not a tree)");
+      stack.push_back({&c, cur.pose * toSE3(j.parent_to_joint_origin_transform, "joint " + inQuotes(j.name))});
     }
     if (up && L.parent_joint) {
       const urdf::Joint& pj = *L.parent_joint;
       if (!crossed.insert(&pj).second) continue;
       if (pj.type != urdf::Joint::FIXED)
-        throw UrdfError("base link " + quoted(start.name) + " hangs below the moving joint " +
-                        quoted(pj.name) + "; choose a base above it");
+        throw UrdfError("base link " + inQuotes(start.name) + " hangs below the moving joint " +
+                        inQuotes(pj.name) + "; choose a base above it");
       auto it = m.links_.find(pj.parent_link_name);
       if (it == m.links_.end() || !it->second)
-        throw UrdfError("joint " + quoted(pj.name) + ": parent link " + quoted(pj.parent_link_name) +
+        throw UrdfError("joint " + inQuotes(pj.name) + ": parent link " + inQuotes(pj.parent_link_name) +
                         " not found");
       const urdf::Link& p = *it->second;
       if (!visited.insert(&p).second)
-        throw UrdfError("link " + quoted(p.name) + " is reached twice (not a tree)");
+        throw UrdfError("link " + inQuotes(p.name) + " is reached twice (not a tree)");
       stack.push_back(
-          {&p, cur.pose * toSE3(pj.parent_to_joint_origin_transform, "joint " + quoted(pj.name)).inverse()});
+          {&p, cur.pose * toSE3(pj.parent_to_joint_origin_transform, "joint " + inQuotes(pj.name)).inverse()});
     }
   }
   return C;
@@ -527,12 +528,12 @@ inline LegInfo followLeg(const urdf::ModelInterface& m, const urdf::Joint& root,
     const urdf::Link& body = childOf(m, *j);
     if (leg.joints.empty()) leg.root_link = body.name;
     if (visited.count(&body))
-      throw UrdfError("link " + quoted(body.name) + " is reached twice (not a tree)");
+      throw UrdfError("link " + inQuotes(body.name) + " is reached twice (not a tree)");
     JointInfo ji;
     ji.name = j->name;
-    ji.placement = ppose * toSE3(j->parent_to_joint_origin_transform, "joint " + quoted(j->name));
+    ji.placement = ppose * toSE3(j->parent_to_joint_origin_transform, "joint " + inQuotes(j->name));
     if (!allFinite(ji.placement))
-      throw UrdfError("joint " + quoted(j->name) + ": non-finite placement");
+      throw UrdfError("joint " + inQuotes(j->name) + ": non-finite placement");
     Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
     axis /= axis.cwiseAbs().maxCoeff();  // checked >= 1e-12; scaling first avoids overflow
     ji.axis = axis.normalized();
@@ -544,16 +545,22 @@ inline LegInfo followLeg(const urdf::ModelInterface& m, const urdf::Joint& root,
       ji.v_max = j->limits->velocity;
       ji.tau_max = j->limits->effort;
     }
+    if (j->dynamics) {
+      ji.damping = j->dynamics->damping;
+      ji.friction = j->dynamics->friction;
+      if (!(std::isfinite(ji.damping) && ji.damping >= 0.0 && std::isfinite(ji.friction) && ji.friction >= 0.0))
+        throw UrdfError("joint " + inQuotes(j->name) + ": <dynamics> damping and friction must be finite and >= 0");
+    }
     const Cluster C = rigidCluster(m, body, false, visited);
     Inertia I;
     for (const auto& cl : C.links) I += actInertia(cl.pose, linkInertia(*cl.link));
-    checkBody(I, "link " + quoted(body.name) + " (moved by joint " + quoted(j->name) + ")");
+    checkBody(I, "link " + inQuotes(body.name) + " (moved by joint " + inQuotes(j->name) + ")");
     ji.body = I;
     leg.joints.push_back(ji);
     if (C.moving.size() > 1)
-      throw UrdfError("leg from joint " + quoted(root.name) + " branches at link " +
-                      quoted(body.name) + " (moving joints " + quoted(C.moving[0].first->name) +
-                      " and " + quoted(C.moving[1].first->name) + ")");
+      throw UrdfError("leg from joint " + inQuotes(root.name) + " branches at link " +
+                      inQuotes(body.name) + " (moving joints " + inQuotes(C.moving[0].first->name) +
+                      " and " + inQuotes(C.moving[1].first->name) + ")");
     if (C.moving.size() == 1) {
       j = C.moving[0].first;
       ppose = C.moving[0].second;
@@ -575,13 +582,13 @@ inline LegInfo followLeg(const urdf::ModelInterface& m, const urdf::Joint& root,
       if (!nl.empty()) cand = nl;
     }
     if (cand.empty())
-      throw UrdfError("leg from joint " + quoted(root.name) + " ends at link " + quoted(body.name) +
+      throw UrdfError("leg from joint " + inQuotes(root.name) + " ends at link " + inQuotes(body.name) +
                       " with no foot link (expected a link fixed to it, named *" + opt.foot_keyword +
                       "*)");
     if (cand.size() > 1)
-      throw UrdfError("leg from joint " + quoted(root.name) + ": ambiguous foot at link " +
-                      quoted(body.name) + " (" + quoted(cand[0]->link->name) + " and " +
-                      quoted(cand[1]->link->name) + ")");
+      throw UrdfError("leg from joint " + inQuotes(root.name) + ": ambiguous foot at link " +
+                      inQuotes(body.name) + " (" + inQuotes(cand[0]->link->name) + " and " +
+                      inQuotes(cand[1]->link->name) + ")");
     const ClusterLink& foot = *cand[0];
     leg.foot = foot.link->name;
     leg.foot_offset = foot.pose.p;
@@ -590,16 +597,16 @@ inline LegInfo followLeg(const urdf::ModelInterface& m, const urdf::Joint& root,
         const auto* s = dynamic_cast<const urdf::Sphere*>(col->geometry.get());
         if (!s) continue;
         if (!(finite(s->radius) && s->radius >= 0.0))
-          throw UrdfError("link " + quoted(foot.link->name) + ": invalid sphere radius");
+          throw UrdfError("link " + inQuotes(foot.link->name) + ": invalid sphere radius");
         leg.has_sphere = true;
         leg.radius = s->radius;
-        leg.foot_offset = (foot.pose * toSE3(col->origin, "link " + quoted(foot.link->name) +
+        leg.foot_offset = (foot.pose * toSE3(col->origin, "link " + inQuotes(foot.link->name) +
                                                               " <collision>")).p;
         break;
       }
     }
     if (!leg.foot_offset.allFinite())
-      throw UrdfError("link " + quoted(foot.link->name) + ": non-finite foot position");
+      throw UrdfError("link " + inQuotes(foot.link->name) + ": non-finite foot position");
     return leg;
   }
 }
@@ -648,7 +655,7 @@ inline RobotInfo analyse(const urdf::ModelInterface& m, const UrdfOptions& opt, 
   if (!opt.base_link.empty()) {
     auto it = m.links_.find(opt.base_link);
     if (it == m.links_.end() || !it->second)
-      throw UrdfError("base_link " + quoted(opt.base_link) + " not found in the URDF");
+      throw UrdfError("base_link " + inQuotes(opt.base_link) + " not found in the URDF");
     base = it->second.get();
   } else {
     base = m.getRoot().get();
@@ -666,13 +673,13 @@ inline RobotInfo analyse(const urdf::ModelInterface& m, const UrdfOptions& opt, 
   std::set<const urdf::Link*> visited;
   const Cluster B = rigidCluster(m, *base, true, visited);
   for (const auto& cl : B.links) R.base += actInertia(cl.pose, linkInertia(*cl.link));
-  checkBody(R.base, "base link " + quoted(base->name));
+  checkBody(R.base, "base link " + inQuotes(base->name));
 
   if (static_cast<int>(B.moving.size()) != n_legs) {
     std::string list;
-    for (const auto& mv : B.moving) list += (list.empty() ? "" : ", ") + quoted(mv.first->name);
+    for (const auto& mv : B.moving) list += (list.empty() ? "" : ", ") + inQuotes(mv.first->name);
     throw UrdfError("wrong leg count: " + std::to_string(B.moving.size()) +
-                    " chains hang off base link " + quoted(base->name) +
+                    " chains hang off base link " + inQuotes(base->name) +
                     (list.empty() ? std::string() : " (" + list + ")") + ", the model expects " +
                     std::to_string(n_legs));
   }
@@ -680,8 +687,8 @@ inline RobotInfo analyse(const urdf::ModelInterface& m, const UrdfOptions& opt, 
   // Everything must hang off the base: a link outside the tree would lose its mass.
   for (const auto& kv : m.links_)
     if (kv.second && !visited.count(kv.second.get()))
-      throw UrdfError("link " + quoted(kv.first) + " is not connected to the base link " +
-                      quoted(base->name));
+      throw UrdfError("link " + inQuotes(kv.first) + " is not connected to the base link " +
+                      inQuotes(base->name));
 
   // Name discovery.
   bool by_name = static_cast<int>(opt.leg_prefixes.size()) == n_legs;
@@ -715,8 +722,8 @@ inline RobotInfo analyse(const urdf::ModelInterface& m, const UrdfOptions& opt, 
   for (const auto& leg : R.legs) {
     if (static_cast<int>(leg.joints.size()) != joints_per_leg) {
       std::string list;
-      for (const auto& ji : leg.joints) list += (list.empty() ? "" : ", ") + quoted(ji.name);
-      throw UrdfError("leg " + leg.name + " (from joint " + quoted(leg.root_joint) + ") has " +
+      for (const auto& ji : leg.joints) list += (list.empty() ? "" : ", ") + inQuotes(ji.name);
+      throw UrdfError("leg " + leg.name + " (from joint " + inQuotes(leg.root_joint) + ") has " +
                       std::to_string(leg.joints.size()) + " moving joints (" + list +
                       "), the model expects " + std::to_string(joints_per_leg));
     }
@@ -725,7 +732,7 @@ inline RobotInfo analyse(const urdf::ModelInterface& m, const UrdfOptions& opt, 
   for (const auto& leg : R.legs) {
     if (leg.has_sphere != R.legs.front().has_sphere ||
         std::abs(leg.radius - R.legs.front().radius) > 1e-12)
-      throw UrdfError("foot links " + quoted(R.legs.front().foot) + " and " + quoted(leg.foot) +
+      throw UrdfError("foot links " + inQuotes(R.legs.front().foot) + " and " + inQuotes(leg.foot) +
                       " have different contact spheres (the model has one foot radius)");
   }
   return R;
@@ -757,6 +764,8 @@ UrdfModel<Legs, JointsPerLeg> build(const urdf::ModelInterface& m, const UrdfOpt
       M.q_max[i] = ji.q_max;
       M.v_max[i] = ji.v_max;
       M.tau_max[i] = ji.tau_max;
+      M.damping[i] = ji.damping;
+      M.friction[i] = ji.friction;
     }
   }
   M.foot_radius = R.legs.front().radius;
