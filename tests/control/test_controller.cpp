@@ -258,21 +258,20 @@ TEST_CASE("controller: bad inputs give a clear status and safe, bounded commands
     CHECK((ctl.diagnostics().reason == SafetyReason::CommandNotFinite));
     CHECK((ctl.diagnostics().mode == SafetyMode::Normal));
   }
-  SUBCASE("infeasible priority-0 level: least-violating solution, flagged") {
-    ctl.config().wbc.f_min = 100.0;  // f_min > f_max: the pyramid rows cannot all hold
+  SUBCASE("contradictory limits (f_min > f_max) are a configuration fault, not a QP to relax") {
+    // With valid limits priority 0 is always feasible (vdot is free); the
+    // slack path of eq. 48 is tested on the WBC itself (tests/wbc).
+    ctl.config().wbc.f_min = 100.0;
     ctl.config().wbc.f_max = 50.0;
     const auto& out = ctl.tick(s, cmd);
     const auto& dg = ctl.diagnostics();
-    CHECK(dg.wbc.success);
-    CHECK(dg.constraints_relaxed);
-    CHECK((dg.reason == SafetyReason::ConstraintsRelaxed));
-    CHECK((dg.wbc.solver.levels[0].status == wbc::LevelStatus::QpSlack));
+    CHECK((dg.reason == SafetyReason::ConfigInvalid));
+    CHECK(std::string(ctl.configIssue().field) == "wbc.f_max");
     CHECK(bounded(m, out));
   }
   SUBCASE("a failing QP: hold, then damping, the status says which level") {
-    ctl.config().wbc.f_min = 100.0;
-    ctl.config().wbc.f_max = 50.0;
-    ctl.config().wbc.qp.max_iterations = 1;  // the QPs cannot finish
+    ctl.config().wbc.f_min = 60.0;           // 4 x 60 N > m g: a new active set ...
+    ctl.config().wbc.qp.max_iterations = 1;  // ... that one iteration cannot reach
     for (int k = 1; k <= 5; ++k) {
       const auto& out = ctl.tick(s, cmd);
       const auto& dg = ctl.diagnostics();

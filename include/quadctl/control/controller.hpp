@@ -15,26 +15,8 @@
 //   const auto& cmd = ctl.tick(state, command);                  // every dt
 //   // cmd.q_des, v_des, tau_ff, kp, kd -> motors; ctl.diagnostics() -> log
 //
-// Configuration from the model (makeControllerConfig):
-//   * SRB mass = model.totalMass(); SRB inertia = the composite rotational
-//     inertia of the whole robot about its CoM at the nominal stance, in the
-//     base frame (SrbInertiaSource::CompositeNominal, default; consistent
-//     with the full model the WBC uses), or the paper's Table 1
-//     (SrbInertiaSource::Table1).
-//   * Hip offsets l_i of eq. 10: the horizontal position of each foot at the
-//     nominal stance relative to the CoM, base frame. That is
-//     model.hipPosition(l) plus the lateral thigh offset (0.0838 m on the A1),
-//     so the nominal foothold is under the foot, not under the hip joint.
-//   * Heights: feet are spheres of model.foot_radius and the foot point is
-//     the sphere centre, so the planner's ground plane for foot points is
-//     ground_height + foot_radius; its nominal (CoM) height is the CoM height
-//     at the nominal stance with the base origin at base_height.
-//   * The WBC's posture target is q_nominal; its friction pyramid and
-//     normal-force range follow the planner's (f_min 0 in the WBC: the
-//     planner keeps a margin, eq. 26 allows 0).
-// config() may be changed between ticks (WBC weights, priorities, gains,
-// joint gains, safety); planner parameters are copied into the planner at
-// construction, change them through planner() afterwards.
+// Configuration: control/controller_config.hpp (what is derived from the
+// model, what may change between ticks, what needs reconfigure()).
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -42,6 +24,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "quadctl/control/controller_config.hpp"
 #include "quadctl/control/diagnostics.hpp"
 #include "quadctl/control/joint_command.hpp"
 #include "quadctl/control/safety.hpp"
@@ -51,117 +34,6 @@
 #include "quadctl/wbc/whole_body_controller.hpp"
 
 namespace quadctl::control {
-
-enum class SrbInertiaSource : int { CompositeNominal = 0, Table1 };
-/// Which feet the WBC treats as in contact.
-enum class ContactSource : int {
-  Planned = 0,         ///< the planner's stance flags (default; matches its forces)
-  PlannedAndMeasured,  ///< planned stance AND measured contact (late touch-down stays swing)
-};
-
-template <class ModelT>
-struct ControllerConfig {
-  static constexpr int kLegs = ModelT::kLegs;
-  using JointVector = typename ModelT::JointVector;
-
-  double dt = 0.002;          ///< s, tick period (500 Hz as in the paper)
-  double base_height = 0.30;  ///< m, nominal standing height of the base origin above the ground
-  double ground_height = 0.0; ///< world z of the flat ground
-  JointVector q_nominal = JointVector::Zero();  ///< nominal standing joint posture
-  double friction_mu = 0.6;   ///< ground friction coefficient (cone), used by makeControllerConfig
-  bool inscribe_pyramid = true;  ///< pyramid bound mu / sqrt(2) per axis (inside the cone) instead of mu
-  SrbInertiaSource srb_inertia = SrbInertiaSource::CompositeNominal;
-  ContactSource contact_source = ContactSource::Planned;
-  planner::PlannerParams<kLegs> planner;
-  wbc::WbcConfig<ModelT::nj> wbc;
-  JointGainConfig<ModelT::kJointsPerLeg> gains;
-  SafetyConfig safety;
-};
-
-/// Nominal joint posture: (hip, thigh, calf) = (0, 0.8, -1.6) per leg for
-/// three-joint legs (the A1 stands at a base height of ~0.30 m with it; calf
-/// range is negative on the A1), zero otherwise.
-template <class ModelT>
-typename ModelT::JointVector nominalPosture() {
-  typename ModelT::JointVector q = ModelT::JointVector::Zero();
-  if constexpr (ModelT::kJointsPerLeg == 3)
-    for (int l = 0; l < ModelT::kLegs; ++l) q.template segment<3>(3 * l) = Vec3(0.0, 0.8, -1.6);
-  return q;
-}
-
-/// The nominal standing configuration: base at (0, 0, ground + base_height), level.
-template <class ModelT>
-typename ModelT::ConfigVector nominalConfiguration(const ModelT& model, double base_height,
-                                                   const typename ModelT::JointVector& q_nominal,
-                                                   double ground_height = 0.0) {
-  typename ModelT::ConfigVector q = neutralConfiguration(model);
-  q[2] = ground_height + base_height;
-  q.template tail<ModelT::nj>() = q_nominal;
-  return q;
-}
-
-/// Whole-robot rotational inertia about the CoM at q, in the base frame.
-template <class ModelT>
-Mat3 compositeInertiaAboutCom(const ModelT& model, const typename ModelT::ConfigVector& q) {
-  Data<ModelT> d;
-  forwardKinematics(model, d, q);
-  centerOfMass(model, d);
-  auto add = [&](const Inertia& I, const SE3& X, Mat3& acc) {
-    const Mat3 R = X.R;
-    const Vec3 r = X.act(I.c) - d.com;
-    acc += R * I.Ic * R.transpose() + I.m * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
-  };
-  Mat3 Ic = Mat3::Zero();
-  add(model.base_inertia, d.oMb, Ic);
-  for (int i = 0; i < ModelT::nj; ++i) add(model.body_inertia[i], d.oMi[i], Ic);
-  const Mat3& Rb = d.oMb.R;
-  return Rb.transpose() * Ic * Rb;
-}
-
-/// Fills the model-dependent parts of cfg (see the header): planner SRB,
-/// hip offsets, heights, dt; WBC posture and contact limits.
-template <class ModelT>
-void configureFromModel(const ModelT& model, ControllerConfig<ModelT>& cfg) {
-  constexpr int L = ModelT::kLegs;
-  const auto q0 = nominalConfiguration(model, cfg.base_height, cfg.q_nominal, cfg.ground_height);
-  Data<ModelT> d;
-  forwardKinematics(model, d, q0);
-  centerOfMass(model, d);
-  auto& P = cfg.planner;
-  P.dt = cfg.dt;
-  P.force.body.mass = model.totalMass();
-  if (cfg.srb_inertia == SrbInertiaSource::CompositeNominal)
-    P.force.body.inertia = compositeInertiaAboutCom(model, q0);
-  else
-    P.force.body.inertia = planner::SrbInertia::table1().inertia;
-  P.force.gravity = model.gravity;
-  const double foot_plane = cfg.ground_height + model.foot_radius;
-  P.body.ground_height = foot_plane;
-  P.foothold.ground_height = foot_plane;
-  P.body.nominal_height = d.com.z() - foot_plane;
-  for (int l = 0; l < L; ++l) {
-    Vec3 off = d.foot_pos[l] - d.com;  // base frame = world at the level nominal pose
-    off.z() = 0.0;
-    P.foothold.hip_offset[l] = off;
-  }
-  cfg.wbc.q_nominal = cfg.q_nominal;
-  cfg.wbc.mu = P.force.mu;
-  cfg.wbc.f_max = std::max(cfg.wbc.f_max, P.force.f_max);
-  cfg.safety.max_lin_cmd = P.body.max_lin_vel;
-  cfg.safety.max_ang_cmd = P.body.max_ang_vel;
-}
-
-/// Defaults for a model: nominalPosture, base_height 0.30 m, the friction
-/// pyramid of friction_mu (inscribed), then configureFromModel.
-template <class ModelT>
-ControllerConfig<ModelT> makeControllerConfig(const ModelT& model, double base_height = 0.30) {
-  ControllerConfig<ModelT> cfg;
-  cfg.base_height = base_height;
-  cfg.q_nominal = nominalPosture<ModelT>();
-  cfg.planner.force.mu = cfg.inscribe_pyramid ? cfg.friction_mu / std::sqrt(2.0) : cfg.friction_mu;
-  configureFromModel(model, cfg);
-  return cfg;
-}
 
 /// Measured state, per the convention of model.hpp.
 template <class ModelT>
@@ -193,9 +65,33 @@ class Controller {
   using Planner = planner::MotionPlanner<kLegs>;
   using JointVector = typename ModelT::JointVector;
 
-  explicit Controller(const ModelT& model) : Controller(model, makeControllerConfig(model)) {}
+  explicit Controller(const ModelT& model) : Controller(model, Config()) {}
+  /// cfg is completed from the model and validated (configureFromModel,
+  /// controller_config.hpp): throws ConfigError naming a bad field.
   Controller(const ModelT& model, const Config& cfg)
-      : model_(model), cfg_(cfg), planner_(cfg.planner), wbc_(model, cfg.wbc), safety_(cfg.safety) {}
+      : model_(model), cfg_(configured(model, cfg)), planner_(cfg_.planner), wbc_(model, cfg_.wbc),
+        safety_(cfg_.safety) {
+    frozen_.c = cfg_;
+    valid_gains_ = cfg_.gains;
+  }
+
+  /// A new configuration for the construction-time fields (inputs, planner):
+  /// completed and validated like the constructor's (throws ConfigError,
+  /// the controller unchanged), then the controller is reset. Not real-time.
+  void reconfigure(const Config& cfg) {
+    Config c = configured(model_, cfg);
+    cfg_ = c;
+    planner_ = Planner(cfg_.planner);
+    wbc_ = Wbc(model_, cfg_.wbc);
+    safety_ = SafetySupervisor(cfg_.safety);
+    frozen_.c = cfg_;
+    valid_gains_ = cfg_.gains;
+    config_issue_ = ConfigIssue();
+    reset();
+  }
+
+  /// Why the last tick reported SafetyReason::ConfigInvalid (ok() otherwise).
+  const ConfigIssue& configIssue() const { return config_issue_; }
 
   /// One tick. Never allocates, never throws; always returns a finite command.
   const Output& tick(const State& in, const Command& command);
@@ -219,6 +115,24 @@ class Controller {
   const ModelT& model() const { return model_; }
 
  private:
+  static Config configured(const ModelT& model, Config cfg) {
+    configureFromModel(model, cfg);
+    return cfg;
+  }
+
+  // Live fields valid and construction-time ones unchanged; else config_issue_ says which.
+  bool checkConfig() {
+    config_issue_ = validateLiveConfig(cfg_);
+    if (config_issue_.ok()) {
+      if (const char* f = frozen_.changedField(cfg_)) {
+        config_issue_.field = f;
+        config_issue_.rule = "unchanged after construction (apply it with reconfigure())";
+        config_issue_.value = 0.0;
+      }
+    }
+    return config_issue_.ok();
+  }
+
   template <class T>
   static double us(T a, T b) {
     return std::chrono::duration<double, std::micro>(b - a).count();
@@ -276,7 +190,7 @@ class Controller {
     }
     if (!q_hold.allFinite()) q_hold.setZero();
     if (!tau.allFinite()) tau.setZero();
-    dampingJointCommand<ModelT>(q_hold, tau, cfg_.gains, out_);
+    dampingJointCommand<ModelT>(q_hold, tau, valid_gains_, out_);
   }
 
   ModelT model_;
@@ -294,6 +208,9 @@ class Controller {
   bool reset_planner_ = true;
   bool ticked_ = false;
   Diagnostics<kLegs> diag_;
+  FrozenConfig<ModelT> frozen_;
+  JointGainConfig<ModelT::kJointsPerLeg> valid_gains_;  // of the last valid configuration
+  ConfigIssue config_issue_;
 };
 
 template <class ModelT>
@@ -306,14 +223,21 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) -> const 
   dg.tick = tick_no;
   ticked_ = true;
   dg.time = in.time;
-  wbc_.config() = cfg_.wbc;
-  safety_.config() = cfg_.safety;
+  // Live configuration: applied when valid; otherwise the previous one stays and the tick is a fault.
+  const bool config_ok = checkConfig();
+  if (config_ok) {
+    wbc_.config() = cfg_.wbc;
+    safety_.config() = cfg_.safety;
+    valid_gains_ = cfg_.gains;
+  }
 
   // ---- input ------------------------------------------------------------------
   SafetyReason fault = SafetyReason::None;
   q_ = in.q;
   v_ = in.v;
-  if (!in.q.allFinite() || !in.v.allFinite() || !std::isfinite(in.time)) {
+  if (!config_ok) {
+    fault = SafetyReason::ConfigInvalid;
+  } else if (!in.q.allFinite() || !in.v.allFinite() || !std::isfinite(in.time)) {
     fault = SafetyReason::StateNotFinite;
   } else {
     const double qn = in.q.template segment<4>(3).norm();
@@ -372,7 +296,7 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) -> const 
     dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);
 
     if (fault == SafetyReason::None) {
-      hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, cfg_.dt, candidate_);
+      hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, planner_.params().dt, candidate_);
       if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
     }
   }

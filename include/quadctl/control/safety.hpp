@@ -3,7 +3,7 @@
 //
 // Faults (the tick cannot produce a trustworthy WBC solution):
 //   StateNotFinite, QuaternionNotUnit, BaseTiltExceeded, WbcFailed,
-//   OutputNotFinite.
+//   OutputNotFinite, ConfigInvalid (control/controller_config.hpp).
 // On a fault tick the controller returns the last valid joint command for
 // at most SafetyConfig::hold_ticks consecutive fault ticks, then the damping
 // command (Kp = 0, Kd > 0, tau_ff = leg gravity compensation or zero). After
@@ -29,6 +29,7 @@ enum class SafetyReason : int {
   CommandNotFinite,    ///< warning: the command was not finite, zero used
   CommandClamped,      ///< warning: the command was out of range, clamped
   ConstraintsRelaxed,  ///< warning: hard rows infeasible, least-violating solution (eq. 48)
+  ConfigInvalid,       ///< a live config field is out of range, or a construction-time one changed
 };
 
 inline const char* toString(SafetyReason r) {
@@ -42,13 +43,15 @@ inline const char* toString(SafetyReason r) {
     case SafetyReason::CommandNotFinite: return "command not finite (zero used)";
     case SafetyReason::CommandClamped: return "command out of range (clamped)";
     case SafetyReason::ConstraintsRelaxed: return "hard constraints relaxed (eq. 48 slacks)";
+    case SafetyReason::ConfigInvalid: return "configuration invalid (Controller::configIssue())";
   }
   return "unknown";
 }
 
 inline bool isFault(SafetyReason r) {
   return r == SafetyReason::StateNotFinite || r == SafetyReason::QuaternionNotUnit ||
-         r == SafetyReason::BaseTiltExceeded || r == SafetyReason::WbcFailed || r == SafetyReason::OutputNotFinite;
+         r == SafetyReason::BaseTiltExceeded || r == SafetyReason::WbcFailed || r == SafetyReason::OutputNotFinite ||
+         r == SafetyReason::ConfigInvalid;
 }
 
 enum class SafetyMode : int {
