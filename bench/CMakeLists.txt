@@ -33,6 +33,12 @@ if(TARGET bench_wbc)
   target_link_libraries(bench_wbc PRIVATE quadctl::urdf quadctl_bench_stack)
   target_compile_options(bench_wbc PRIVATE ${QUADCTL_AVX512_FALSE_POSITIVES})
 endif()
+# Pipeline (estimation + Controller) vs the Controller alone.
+if(TARGET quadctl::urdf AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.cpp)
+  quadctl_add_bench(bench_pipeline bench_pipeline.cpp)
+  target_link_libraries(bench_pipeline PRIVATE quadctl::urdf quadctl_bench_stack)
+  target_compile_options(bench_pipeline PRIVATE ${QUADCTL_AVX512_FALSE_POSITIVES})
+endif()
 # Deterministic replay of the full control tick (plain main, prints JSON).
 if(TARGET quadctl::urdf AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tick_replay.cpp)
   add_executable(tick_replay tick_replay.cpp)

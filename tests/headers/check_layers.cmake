@@ -1,6 +1,7 @@
 # Lower layers never include higher ones.  Each folder lists the folders it
 # may include (besides itself).
 set(allowed_math "")
+set(allowed_robot "math")
 set(allowed_spatial "math")
 set(allowed_model "spatial;math")
 set(allowed_dynamics "model;spatial;math")
@@ -9,7 +10,7 @@ set(allowed_io "model;spatial;math")
 set(allowed_estimation "dynamics;model;spatial;math")
 set(allowed_planner "qp;spatial;math")
 set(allowed_wbc "planner;qp;dynamics;model;spatial;math")
-set(allowed_control "wbc;planner;estimation;qp;dynamics;model;spatial;math")
+set(allowed_control "wbc;planner;estimation;robot;qp;dynamics;model;spatial;math")
 file(GLOB_RECURSE headers ${INCLUDE_DIR}/*.hpp)
 set(errors 0)
 foreach(h IN LISTS headers)

@@ -41,6 +41,7 @@ struct ControllerState {
   typename ModelT::ConfigVector q = ModelT::ConfigVector::Zero();   ///< [p, quat xyzw, joints]
   typename ModelT::TangentVector v = ModelT::TangentVector::Zero(); ///< [v world, w world, qd]
   std::array<bool, ModelT::kLegs> contact{};                        ///< measured contact flags
+  std::array<double, ModelT::kLegs> swing_extension{};              ///< m, ContactSource::Estimated only
   double time = 0.0;                                                ///< s
 };
 
@@ -159,7 +160,8 @@ class Controller {
     }
   }
 
-  void fillReference(const planner::PlannerOutput<kLegs>& po, const std::array<bool, kLegs>& measured) {
+  void fillReference(const planner::PlannerOutput<kLegs>& po, const std::array<bool, kLegs>& measured,
+                     const std::array<double, kLegs>& extension) {
     ref_.com_pos = po.com_pos;
     ref_.com_vel = po.com_vel;
     ref_.com_acc = po.com_acc;
@@ -169,6 +171,10 @@ class Controller {
     for (int l = 0; l < kLegs; ++l) {
       ref_.stance[l] = po.stance[l] && (cfg_.contact_source == ContactSource::Planned || measured[l]);
       ref_.foot_pos[l] = po.foot_pos[l];
+      if (cfg_.contact_source == ContactSource::Estimated) {
+        ref_.stance[l] = measured[l];
+        if (po.stance[l] && !measured[l] && std::isfinite(extension[l])) ref_.foot_pos[l].z() -= extension[l];
+      }
       ref_.foot_vel[l] = po.foot_vel[l];
       ref_.foot_acc[l] = po.foot_acc[l];
       ref_.force[l] = po.force[l];
@@ -283,7 +289,7 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) -> const 
     dg.stage_us[static_cast<int>(Stage::Planner)] = us(t2, t3);
 
     // ---- whole-body controller -------------------------------------------------------
-    fillReference(po, in.contact);
+    fillReference(po, in.contact, in.swing_extension);
     dg.stance = ref_.stance;
     const typename Wbc::Solution& sol = wbc_.solve(data_, q_, v_, ref_);
     dg.wbc_ran = true;

@@ -140,6 +140,8 @@ class KinematicInertialEstimator {
   Vec3 velocity() const { return x_.template segment<3>(3); }
   Vec3 foot(int l) const { return x_.template segment<3>(6 + 3 * l); }
   const StateMatrix& covariance() const { return P_; }
+  /// y - H x of the last correction: [foot positions; -foot velocities; heights].
+  const Eigen::Matrix<double, ny, 1>& innovation() const { return innov_; }
   bool ok() const { return ok_; }
 
  private:
@@ -149,7 +151,7 @@ class KinematicInertialEstimator {
   Eigen::Matrix<double, nx, ny> PHt_;
   Eigen::Matrix<double, ny, nx> KtT_;
   Eigen::Matrix<double, ny, ny> S_;
-  Eigen::Matrix<double, ny, 1> innov_;
+  Eigen::Matrix<double, ny, 1> innov_ = Eigen::Matrix<double, ny, 1>::Zero();
   Eigen::LLT<Eigen::Matrix<double, ny, ny>> llt_;
   bool ok_ = true;
 };
