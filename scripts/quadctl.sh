@@ -43,7 +43,7 @@ t_start=$(date +%s)
 stage() { echo "== [$(( $(date +%s) - t_start )) s] $*"; }
 
 # Unit-test folders; "sim" (Simbody scenarios) runs in the GCC stage.
-unit_areas="spatial;model;dynamics;io;qp;planner;wbc;control;estimation"
+unit_areas="spatial;dynamics;io;qp;planner;wbc;control;estimation"
 sanitizer_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1)
 
 demo() {

@@ -34,12 +34,14 @@ function(quadctl_add_test name)
     target_compile_options(${name} PRIVATE -UNDEBUG)
     target_link_libraries(${name} PRIVATE SimTKsimbody SimTKmath SimTKcommon)
   endif()
-  doctest_discover_tests(${name} TEST_PREFIX "${name}:")
+  # A test case that cannot run prints "SKIPPED: why" (doctest MESSAGE) and
+  # CTest reports it as skipped, not passed.
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endfunction()
 
 find_package(Simbody 3.7 QUIET)
 
-set(QUADCTL_TEST_AREAS spatial model dynamics io qp planner wbc control estimation headers fuzz sim
+set(QUADCTL_TEST_AREAS spatial dynamics io qp planner wbc control estimation headers fuzz sim
     CACHE STRING "Test folders to build (all by default; CI splits them between compilers)")
 foreach(area IN LISTS QUADCTL_TEST_AREAS)
   # sim: only with Simbody, urdfdom and the quadctl_sim demo (simbody_demo/, added after tests/).
@@ -50,9 +52,10 @@ foreach(area IN LISTS QUADCTL_TEST_AREAS)
   if(area STREQUAL "headers" AND NOT QUADCTL_HEADER_CHECK)
     continue()
   endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    message(FATAL_ERROR "QUADCTL_TEST_AREAS: there is no test folder tests/${area}")
   endif()
+  add_subdirectory(${area})
 endforeach()
 
 # The package is usable both ways from a downstream project.

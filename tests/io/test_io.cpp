@@ -282,7 +282,7 @@ TEST_CASE("project A1 loads into Model<4,3>") {
 
 TEST_CASE("project and Unitree A1 files give identical models and dynamics") {
   if (!fileExists(kSharedA1)) {
-    MESSAGE("shared Unitree A1 not found at " << kSharedA1 << ": comparison skipped");
+    MESSAGE("SKIPPED: shared Unitree A1 not found at " << kSharedA1);
     return;
   }
   const A1 a = loadUrdf<4, 3>(kProjectA1);
