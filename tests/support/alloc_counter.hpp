@@ -1,8 +1,10 @@
 #pragma once
 // Heap-freedom checks. Every test executable links alloc_counter.cpp, which
-// replaces the global operator new/delete with counting versions; wrap the
-// code under test in a NoHeapScope: it turns Eigen's runtime malloc check on
-// and counts every global operator new in the scope.
+// replaces the global operator new/delete and (outside AddressSanitizer
+// builds, on glibc) malloc, calloc, realloc and the aligned variants with
+// counting versions; wrap the code under test in a NoHeapScope: it turns
+// Eigen's runtime malloc check on (Debug builds only: NDEBUG compiles it out)
+// and counts every allocation in the scope.
 //
 // The replacements live in their own translation unit on purpose: defined
 // inline in a header, GCC 12 inlines them into std::make_unique and reports
@@ -16,6 +18,8 @@
 namespace quadctl_test {
 std::atomic<long>& allocationCount();
 std::atomic<bool>& countingEnabled();
+/// True if the C allocation functions are counted (not under ASan).
+bool countsMalloc();
 
 struct NoHeapScope {
   long start;

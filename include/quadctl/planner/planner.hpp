@@ -116,7 +116,7 @@ class MotionPlanner {
   }
 
   /// One tick of p.dt.
-  const Output& update(const MeasuredState<Legs>& m, const MotionCommand& c);
+  const Output& update(const MeasuredState<Legs>& m, const MotionCommand& c) noexcept;
 
   const Output& output() const { return out_; }
   const Params& params() const { return p_; }
@@ -155,7 +155,7 @@ class MotionPlanner {
 };
 
 template <int Legs>
-auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionCommand& c) -> const Output& {
+auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionCommand& c) noexcept -> const Output& {
   if (!initialized_) reset(m);
   const double dt = p_.dt;
   const bool valid = m.valid();

@@ -80,7 +80,8 @@ class WholeBodyController {
   const ModelT& model() const { return model_; }
 
   /// One solve. `data` must hold computeRobotTerms(model, data, q, v).
-  const Solution& solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v, const Reference& ref);
+  const Solution& solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v,
+                        const Reference& ref) noexcept;
 
   const Solution& solution() const { return sol_; }
   const Report& report() const { return report_; }
@@ -140,7 +141,7 @@ void WholeBodyController<ModelT>::buildTasks(const Data<ModelT>& d, const Config
 
 template <class ModelT>
 auto WholeBodyController<ModelT>::solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v,
-                                        const Reference& ref) -> const Solution& {
+                                        const Reference& ref) noexcept -> const Solution& {
   Solution& s = sol_;
   s.success = false;
   s.contacts.set(ref.stance);
