@@ -28,3 +28,9 @@ quadctl_sim_test(sim_stand_fallback pass --scenario;stand;--controller;stand;--n
 foreach(sc twist turn gaits push)
   quadctl_sim_test(sim_${sc} pass --scenario;${sc};--controller;quadctl;--no-plots;--log-every;5)
 endforeach()
+
+# The Pipeline (LowState -> estimation -> Controller -> LowCommand) with
+# simulated sensors (robot_io.hpp): stand-up, trot on the estimate, outage.
+quadctl_add_test(test_pipeline_sim test_pipeline_sim.cpp
+  LIBS quadctl::urdf SIMBODY)
+target_include_directories(test_pipeline_sim PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)

@@ -13,6 +13,9 @@
 
 namespace quadctl_sim {
 
+template <class ModelT>
+struct SimMeasurement;  // simulation.hpp
+
 /// The state the controller sees (ground truth, or noisy and delayed).
 template <class ModelT>
 struct ControllerInput {
@@ -20,6 +23,9 @@ struct ControllerInput {
   typename ModelT::ConfigVector q;
   typename ModelT::TangentVector v;
   std::array<bool, ModelT::kLegs> contact{};
+  /// The simulator's raw measurement of this tick, when the harness has one
+  /// (controllers that model their own sensors from it: pipeline_controller.hpp).
+  const SimMeasurement<ModelT>* measurement = nullptr;
 };
 
 /// Operator command: body-frame twist and an optional gait override.

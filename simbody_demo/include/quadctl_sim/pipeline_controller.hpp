@@ -1,0 +1,126 @@
+#pragma once
+// PipelineController<ModelT>: quadctl's Pipeline (control/pipeline.hpp)
+// behind the harness interface. The robot side is simulated by SimRobotIo
+// (robot_io.hpp): each tick the harness's raw measurement
+// (ControllerInput::measurement, ground truth) becomes a noisy, biased,
+// one-tick-late LowState; the Pipeline estimates contacts and the base
+// state from it, runs the Controller and returns a LowCommand, which is
+// applied by the simulated drivers. Ground truth is used for nothing else.
+// Without a measurement (a harness that does not fill it) the LowState is
+// built from ControllerInput's q, v without sensor errors.
+// auto_stand: request the stand-up whenever the pipeline is Passive (the
+// scenario starts lying or standing; either way it stands up first).
+#include <string>
+#include <vector>
+
+#include "quadctl/control/pipeline.hpp"
+#include "quadctl_sim/controller_interface.hpp"
+#include "quadctl_sim/robot_io.hpp"
+
+namespace quadctl_sim {
+
+template <class ModelT>
+class PipelineController : public ControllerBase<ModelT> {
+ public:
+  static constexpr int L = ModelT::kLegs;
+  static constexpr int nj = ModelT::nj;
+  using Pipe = quadctl::control::Pipeline<ModelT>;
+  using JV = typename ModelT::JointVector;
+
+  PipelineController(const ModelT& model, const typename Pipe::Ctl::Config& ctl_cfg,
+                     const typename Pipe::Config& pipe_cfg, const RobotIoNoise& noise = RobotIoNoise(),
+                     unsigned seed = 7, std::string label = "quadctl::control::Pipeline")
+      : pipe_(model, ctl_cfg, pipe_cfg), io_(pipe_cfg.dt, noise, seed), label_(std::move(label)) {}
+  explicit PipelineController(const ModelT& model)
+      : PipelineController(model, quadctl::control::makeControllerConfig(model),
+                           Pipe::defaultConfig(model, quadctl::control::makeControllerConfig(model))) {}
+
+  bool auto_stand = true;
+
+  Pipe& pipeline() { return pipe_; }
+  SimRobotIo<ModelT>& io() { return io_; }
+  const typename Pipe::LowState& lastLowState() const { return *ls_; }
+
+  std::string name() const override { return label_; }
+  JV nominalJoints() const override { return pipe_.controller().config().q_nominal; }
+  double nominalHeight() const override { return pipe_.controller().config().base_height; }
+  std::vector<std::string> stageNames() const override {
+    std::vector<std::string> n;
+    for (int i = 0; i < quadctl::control::kPipelineStageCount && i < kMaxStages; ++i)
+      n.push_back(quadctl::control::toString(static_cast<quadctl::control::PipelineStage>(i)));
+    return n;
+  }
+  std::vector<std::string> gaitNames() const override {
+    std::vector<std::string> n;
+    for (int g = 0; g < quadctl::planner::kGaitCount; ++g)
+      n.push_back(quadctl::planner::gaitName(static_cast<quadctl::planner::GaitType>(g)));
+    return n;
+  }
+
+  void reset(const ControllerInput<ModelT>&) override { io_.reset(); }
+
+  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand& cmd) override {
+    if (in.measurement) {
+      ls_ = &io_.read(*in.measurement);
+    } else {
+      fallback_.sequence++;
+      fallback_.time = in.t;
+      fallback_.q = in.q.template tail<nj>();
+      fallback_.dq = in.v.template tail<nj>();
+      fallback_.quat = in.q.template segment<4>(3);
+      const quadctl::Mat3 R = quadctl::rotationFromQuat(quadctl::baseQuaternion<ModelT>(in.q));
+      fallback_.gyro = R.transpose() * in.v.template segment<3>(3);
+      fallback_.accel = R.transpose() * quadctl::Vec3(0, 0, 9.81);
+      fallback_.has_foot_force = false;
+      ls_ = &fallback_;
+    }
+    if (auto_stand && pipe_.mode() == quadctl::control::PipelineMode::Passive) pipe_.requestStandUp();
+    cc_.lin_vel = cmd.lin;
+    cc_.ang_vel = cmd.ang;
+    cc_.gait.reset();
+    if (cmd.gait >= 0) cc_.gait = static_cast<quadctl::planner::GaitType>(cmd.gait);
+    const auto& lc = pipe_.tick(*ls_, cc_);
+    auto& o = out_;
+    o.cmd.q_des = lc.q_des;
+    o.cmd.v_des = lc.dq_des;
+    o.cmd.tau_ff = lc.tau_ff;
+    o.cmd.kp = lc.kp;
+    o.cmd.kd = lc.kd;
+    const auto& pd = pipe_.diagnostics();
+    const auto& ctl = pipe_.controller();
+    const auto& po = ctl.planner().output();
+    o.has_reference = pd.controller_ran && ctl.diagnostics().planner_ran;
+    if (o.has_reference) {
+      o.com_ref = po.com_pos;
+      o.com_vel_ref = po.com_vel;
+      o.R_ref = po.R;
+      o.omega_ref = po.omega;
+      for (int l = 0; l < L; ++l) {
+        o.stance_ref[l] = po.stance[l];
+        o.phase[l] = po.phase[l];
+        o.foot_ref[l] = po.foot_pos[l];
+        o.force_ref[l] = po.force[l];
+      }
+      o.gait = static_cast<int>(po.gait);
+      o.force_wbc = ctl.wholeBodyController().solution().force;
+    }
+    o.safe_mode = pd.mode != quadctl::control::PipelineMode::Active || pd.controller_safe_mode;
+    o.safety_reason = pd.latched != quadctl::control::GuardFault::None ? 100 + static_cast<int>(pd.latched)
+                                                                         : static_cast<int>(ctl.diagnostics().reason);
+    o.qp_failed = pd.controller_ran && ctl.diagnostics().reason == quadctl::control::SafetyReason::WbcFailed;
+    for (int i = 0; i < quadctl::control::kPipelineStageCount && i < kMaxStages; ++i) o.stage_time[i] = 1e-6 * pd.stage_us[i];
+    o.total_time = 1e-6 * pd.stage_us[static_cast<int>(quadctl::control::PipelineStage::Total)];
+    return o;
+  }
+
+ private:
+  Pipe pipe_;
+  SimRobotIo<ModelT> io_;
+  std::string label_;
+  typename Pipe::LowState fallback_;
+  const typename Pipe::LowState* ls_ = &fallback_;
+  quadctl::control::ControllerCommand cc_;
+  ControllerOutput<ModelT> out_;
+};
+
+}  // namespace quadctl_sim
