@@ -4,7 +4,7 @@
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
 //               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
-//               [--preset {default,table2,table1,weighted}] [--ctrl-mu MU]
+//               [--preset {default,paper,table2,table1,weighted}] [--ctrl-mu MU]
 //               [--plant NAME] [plant overrides, see usage()] [--kick MODE DIR IMPULSE]
 //
 // The plant defaults to `realistic` (plant.hpp): joint friction, damping,
@@ -42,6 +42,10 @@ QUADCTL_EXTERN_CONTROL_STACK(4, 3)
 using namespace quadctl_sim;
 using A1 = quadctl::Model<4, 3>;
 
+// Reflected rotor inertia of the A1's joints, kg m^2 (rotor ~1.2e-4 kg m^2
+// times the 9.1:1 gearbox squared); URDF has no tag for it.
+constexpr double kA1RotorInertia = 0.01;
+
 namespace {
 
 void usage() {
@@ -51,12 +55,13 @@ void usage() {
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
                "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n"
-               "                   [--preset {default,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n"
+               "                   [--preset {default,paper,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n"
                "                   [--plant {realistic,ideal,envelope-low,envelope-high}] [--damping NMS] [--coulomb NM]\n"
                "                   [--rotor-inertia KGM2] [--trunk-mass-scale F] [--leg-mass-scale F] [--payload KG]\n"
                "                   [--payload-x M] [--payload-y M] [--latency TICKS] [--plant-seed N] [--link-sigma F]\n"
                "                   [--tau-scale F] [--kick {stand,trot,walk} {left,right,front,back} IMPULSE_NS]\n"
-               "                   [--lenient-modes]\n"
+               "                   [--lenient-modes] [--set KEY=VALUE ...] (quadctl controller, see quadctl_controller.hpp)\n"
+               "                   [--ctrl-damping NMS] [--ctrl-friction NM] [--ctrl-armature KGM2] (controller's actuator model)\n"
                "scenarios: twist, turn, gaits, push, stand, stiffness (and kick via --kick)\n");
 }
 
@@ -79,6 +84,8 @@ std::string fmt(double x, const char* f = "%.3f") {
   return b;
 }
 
+std::vector<std::string> g_settings;  // --set key=value (quadctl controller)
+
 std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model,
                                                    const std::string& preset, double ctrl_mu) {
   if (name == "stand") return std::make_unique<StandController<A1>>(model);
@@ -88,6 +95,14 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
     QuadctlController<A1>::Config cfg;
     if (!QuadctlController<A1>::presetConfig(model, preset, cfg, ctrl_mu)) return nullptr;
     std::string label = "quadctl::control::Controller (preset " + preset;
+    for (const auto& kv : g_settings) {
+      std::string err;
+      if (!QuadctlController<A1>::applySetting(cfg, kv, err)) {
+        std::fprintf(stderr, "--set: %s\n", err.c_str());
+        return nullptr;
+      }
+      label += ", " + kv;
+    }
     if (ctrl_mu > 0) label += ", controller mu " + std::to_string(ctrl_mu);
     return std::make_unique<QuadctlController<A1>>(model, cfg, label + ")");
   }
@@ -104,6 +119,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> plant_overrides;
   std::string kick_mode, kick_dir;
   double kick_impulse = 0.0;
+  double ctrl_damping = -1, ctrl_friction = -1, ctrl_armature = -1;  // < 0: the URDF's / the default
   bool plots = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -146,6 +162,10 @@ int main(int argc, char** argv) {
       kick_dir = next();
       kick_impulse = std::atof(next().c_str());
     } else if (a == "--lenient-modes") opt.strict_modes = false;
+    else if (a == "--set") g_settings.push_back(next());
+    else if (a == "--ctrl-damping") ctrl_damping = std::atof(next().c_str());
+    else if (a == "--ctrl-friction") ctrl_friction = std::atof(next().c_str());
+    else if (a == "--ctrl-armature") ctrl_armature = std::atof(next().c_str());
     else if (a == "--stiffness") opt.sim.contact.stiffness = std::atof(next().c_str());
     else if (a == "--dissipation") opt.sim.contact.dissipation = std::atof(next().c_str());
     else if (a == "--vt") opt.sim.contact.transition_velocity = std::atof(next().c_str());
@@ -210,7 +230,14 @@ int main(int argc, char** argv) {
 
   try {
     const auto loaded = quadctl::loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf");
-    const A1& model = loaded.model;
+    A1 model_storage = loaded.model;
+    // The controller's actuator model: the URDF's <dynamics> (damping,
+    // friction) and the A1's reflected rotor inertia unless overridden.
+    if (ctrl_armature < 0) ctrl_armature = kA1RotorInertia;
+    model_storage.armature.setConstant(ctrl_armature);
+    if (ctrl_damping >= 0) model_storage.damping.setConstant(ctrl_damping);
+    if (ctrl_friction >= 0) model_storage.friction.setConstant(ctrl_friction);
+    const A1& model = model_storage;
     std::vector<RunResult> results;
     std::vector<std::string> dirs;
     bool all_pass = true;

@@ -79,6 +79,7 @@ TEST_CASE("hybrid joint command, eqs. 59-61") {
   JointGainConfig<3> g;
   g.stance = LegGains<3>::constant(0.0, 1.5);
   g.swing = LegGains<3>::constant(30.0, 0.7);
+  g.friction_compensation = 0.0;  // eqs. 59-61 alone; the friction feed-forward: test_divergence.cpp
   JointCommand<12> c;
   const double dt = 0.002;
   hybridJointCommand(m, q, v, a, tau, {true, false, true, false}, g, dt, c);

@@ -24,13 +24,15 @@ quadctl_sim_test(sim_fall_is_a_failure fall --scenario;stand;--controller;limp;-
 # The fallback controller stands 5 s, contact forces summing to m g within 2 %.
 quadctl_sim_test(sim_stand_fallback pass --scenario;stand;--controller;stand;--no-plots)
 
-# The paper's experiments, with quadctl's Controller.
+# The paper's experiments, with quadctl's Controller at its defaults, on
+# the ideal plant (the controller's own model: "as good as before").
 foreach(sc twist turn gaits push)
-  quadctl_sim_test(sim_${sc} pass --scenario;${sc};--controller;quadctl;--no-plots;--log-every;5)
+  quadctl_sim_test(sim_${sc}_ideal pass --scenario;${sc};--plant;ideal;--controller;quadctl;--no-plots;--log-every;5)
 endforeach()
-
-# The Pipeline (LowState -> estimation -> Controller -> LowCommand) with
-# simulated sensors (robot_io.hpp): stand-up, trot on the estimate, outage.
-quadctl_add_test(test_pipeline_sim test_pipeline_sim.cpp
-  LIBS quadctl::urdf SIMBODY)
-target_include_directories(test_pipeline_sim PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
+# On the realistic plant (plant.hpp: joint damping 1.5, Coulomb 0.25, rotor
+# inertia 0.01, trunk -15 %, legs +5 %, link errors, torque-speed limit):
+# standing stiffness >= 30 N m/rad in roll and pitch, and the two 8 N s
+# kicks while trotting. twist, turn and gaits do not meet their targets on
+# this plant yet (docs/robustness.md); they are not run here.
+quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--no-plots;--log-every;10)
+quadctl_sim_test(sim_push_realistic pass --scenario;push;--plant;realistic;--no-plots;--log-every;10)

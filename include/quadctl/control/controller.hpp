@@ -100,6 +100,7 @@ class Controller {
   /// Forget the last valid command, the safety state and re-anchor the planner at the next tick.
   void reset() {
     safety_.reset();
+    divergence_.reset();
     have_last_valid_ = false;
     reset_planner_ = true;
   }
@@ -205,6 +206,7 @@ class Controller {
   Planner planner_;
   Wbc wbc_;
   SafetySupervisor safety_;
+  DivergenceMonitor<kLegs> divergence_;
   planner::MeasuredState<kLegs> measured_;
   wbc::WbcReference<kLegs> ref_;
   typename ModelT::ConfigVector q_ = ModelT::ConfigVector::Zero();
@@ -257,6 +259,7 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept 
   planner::MotionCommand pc;
   SafetyReason warning = SafetyReason::None;
   limitCommand(command, pc, dg, warning);
+  if (divergence_.standing()) pc.gait = planner::GaitType::Stand;  // escalation (divergence_monitor.hpp)
   const auto t1 = clock::now();
   dg.stage_us[static_cast<int>(Stage::Input)] = us(t0, t1);
 
@@ -288,6 +291,20 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept 
     t3 = clock::now();
     dg.stage_us[static_cast<int>(Stage::Planner)] = us(t2, t3);
 
+    // ---- divergence monitor: reference vs measured, before the WBC acts ------------
+    {
+      const double e_R = logSO3(po.R.transpose() * data_.oMb.R).norm();
+      const double e_c = (po.com_pos - data_.com).norm();
+      const auto& ds = divergence_.update(cfg_.safety.divergence, e_R, e_c, po.stance, in.contact, planner_.params().dt);
+      dg.divergence = ds.level;
+      dg.orientation_error = ds.orientation_error;
+      dg.com_error = ds.com_error;
+      dg.missing_contact = ds.missing_contact;
+      if (ds.level == DivergenceLevel::Damping) fault = SafetyReason::Diverged;
+      else if (warning == SafetyReason::None && ds.level == DivergenceLevel::Stand) warning = SafetyReason::DivergenceStand;
+      else if (warning == SafetyReason::None && ds.level == DivergenceLevel::Warning) warning = SafetyReason::DivergenceWarning;
+    }
+
     // ---- whole-body controller -------------------------------------------------------
     fillReference(po, in.contact, in.swing_extension);
     dg.stance = ref_.stance;
@@ -309,7 +326,8 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept 
 
   // ---- safety and output -------------------------------------------------------------
   const bool state_ok = fault == SafetyReason::None || fault == SafetyReason::WbcFailed ||
-                        fault == SafetyReason::OutputNotFinite || fault == SafetyReason::BaseTiltExceeded;
+                        fault == SafetyReason::OutputNotFinite || fault == SafetyReason::BaseTiltExceeded ||
+                        fault == SafetyReason::Diverged;
   if (fault == SafetyReason::None) {
     bool resumed = false;
     const SafetyMode m = safety_.onGood(resumed);

@@ -387,6 +387,10 @@ ConfigIssue validateLiveConfig(const ControllerConfig<ModelT>& c) {
     return fail("wbc.weighted_hard_slack_weight", "finite and > 0", w.weighted_hard_slack_weight);
   for (const auto* lg : {&c.gains.stance, &c.gains.swing, &c.gains.damping})
     if (!nonnegAll(lg->kp, bad) || !nonnegAll(lg->kd, bad)) return fail("gains.*.kp/kd", "finite and >= 0", bad);
+  if (!nonneg(c.gains.friction_compensation))
+    return fail("gains.friction_compensation", "finite and >= 0", c.gains.friction_compensation);
+  if (!(std::isfinite(c.gains.coulomb_velocity) && c.gains.coulomb_velocity > 0.0))
+    return fail("gains.coulomb_velocity", "finite and > 0", c.gains.coulomb_velocity);
   const auto& s = c.safety;
   if (s.hold_ticks < 0) return fail("safety.hold_ticks", ">= 0", s.hold_ticks);
   if (s.recovery_ticks < 1) return fail("safety.recovery_ticks", ">= 1", s.recovery_ticks);

@@ -52,6 +52,10 @@ struct Diagnostics {
   bool quaternion_renormalised = false;
   bool constraints_relaxed = false;           ///< priority-0 rows infeasible (eq. 48 slacks used)
   bool planner_reset = false;                 ///< the planner was (re-)anchored this tick
+  DivergenceLevel divergence = DivergenceLevel::None;  ///< divergence_monitor.hpp
+  double orientation_error = 0.0;             ///< rad, |Log(R_ref^T R)| (planner reference)
+  double com_error = 0.0;                     ///< m, |c_ref - c|
+  std::array<bool, Legs> missing_contact{};   ///< planned stance foot without measured contact for too long
 
   // Timing, microseconds, indexed by Stage.
   std::array<double, kStageCount> stage_us{};

@@ -7,6 +7,13 @@
 // and the joint drive applies (eq. 61, done by the motor / simulator)
 //   tau = Kp (q_des - q) + Kd (v_des - qd) + tau_ff,   tau_ff = tau*.
 // Kp and Kd are per joint, chosen per leg from the stance or swing gains.
+// Joint friction compensation (not in the paper): the rigid-body torque
+// tau* does not include the gearbox's friction, so
+//   tau_ff = tau* + c (D v_des + Fc tanh(v_des / v_c))
+// with D, Fc the model's <dynamics> damping and friction, c the
+// compensation fraction (JointGainConfig::friction_compensation). v_des,
+// not the measured velocity, so that encoder noise is not fed back; the
+// tanh keeps the Coulomb term continuous through zero velocity.
 // q_des, v_des and tau_ff are clamped to the model's joint limits.
 #include <algorithm>
 #include <array>
@@ -58,6 +65,8 @@ struct JointGainConfig {
   LegGains<JointsPerLeg> stance = LegGains<JointsPerLeg>::constant(0.0, 1.0);
   LegGains<JointsPerLeg> swing = LegGains<JointsPerLeg>::constant(25.0, 1.0);
   LegGains<JointsPerLeg> damping = LegGains<JointsPerLeg>::constant(0.0, 2.0);
+  double friction_compensation = 1.0;  ///< c: fraction of the model's joint friction fed forward (0: off)
+  double coulomb_velocity = 0.05;      ///< v_c, rad/s: width of the Coulomb term's tanh
 };
 
 /// Eqs. 59-61: fills cmd from the measured (q, v), the WBC's vdot and tau,
@@ -76,7 +85,9 @@ void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector
     const double qd = qj[i] + vj[i] * dt + 0.5 * aj[i] * dt * dt;        // eq. 60
     cmd.v_des[i] = std::clamp(vd, -model.v_max[i], model.v_max[i]);
     cmd.q_des[i] = std::clamp(qd, model.q_min[i], model.q_max[i]);
-    cmd.tau_ff[i] = std::clamp(tau[i], -model.tau_max[i], model.tau_max[i]);
+    const double w = cmd.v_des[i];
+    const double friction = model.damping[i] * w + model.friction[i] * std::tanh(w / gains.coulomb_velocity);
+    cmd.tau_ff[i] = std::clamp(tau[i] + gains.friction_compensation * friction, -model.tau_max[i], model.tau_max[i]);
   }
   for (int l = 0; l < ModelT::kLegs; ++l) {
     const LegGains<J>& g = stance[l] ? gains.stance : gains.swing;

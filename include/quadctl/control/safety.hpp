@@ -12,6 +12,7 @@
 // Warnings (the tick runs normally, the diagnostics say so):
 //   CommandNotFinite (replaced by zero), CommandClamped (out of range, clamped),
 //   ConstraintsRelaxed (priority-0 rows infeasible: the slacks of eq. 48 were used).
+#include "quadctl/control/divergence_monitor.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -30,6 +31,9 @@ enum class SafetyReason : int {
   CommandClamped,      ///< warning: the command was out of range, clamped
   ConstraintsRelaxed,  ///< warning: hard rows infeasible, least-violating solution (eq. 48)
   ConfigInvalid,       ///< a live config field is out of range, or a construction-time one changed
+  DivergenceWarning,   ///< warning: tracking error or missing contact beyond DivergenceConfig's warning level
+  DivergenceStand,     ///< warning: tracking error beyond the stand level, stand gait forced
+  Diverged,            ///< orientation error beyond DivergenceConfig::damping_orientation
 };
 
 inline const char* toString(SafetyReason r) {
@@ -44,6 +48,9 @@ inline const char* toString(SafetyReason r) {
     case SafetyReason::CommandClamped: return "command out of range (clamped)";
     case SafetyReason::ConstraintsRelaxed: return "hard constraints relaxed (eq. 48 slacks)";
     case SafetyReason::ConfigInvalid: return "configuration invalid (Controller::configIssue())";
+    case SafetyReason::DivergenceWarning: return "diverging: tracking error or missing contact (warning)";
+    case SafetyReason::DivergenceStand: return "diverging: stand gait forced";
+    case SafetyReason::Diverged: return "diverged: orientation error beyond the damping level";
   }
   return "unknown";
 }
@@ -51,7 +58,7 @@ inline const char* toString(SafetyReason r) {
 inline bool isFault(SafetyReason r) {
   return r == SafetyReason::StateNotFinite || r == SafetyReason::QuaternionNotUnit ||
          r == SafetyReason::BaseTiltExceeded || r == SafetyReason::WbcFailed || r == SafetyReason::OutputNotFinite ||
-         r == SafetyReason::ConfigInvalid;
+         r == SafetyReason::ConfigInvalid || r == SafetyReason::Diverged;
 }
 
 enum class SafetyMode : int {
@@ -79,6 +86,7 @@ struct SafetyConfig {
   DampingTorque damping_torque = DampingTorque::LegGravity;  ///< with a valid state; else zero
   Vec3 max_lin_cmd = Vec3(1.5, 0.6, 0.0);  ///< |v_cmd| per body axis, m/s (z ignored)
   Vec3 max_ang_cmd = Vec3(2.5, 2.5, 2.5);  ///< |w_cmd| per body axis, rad/s
+  DivergenceConfig divergence;             ///< divergence_monitor.hpp
 };
 
 /// The state machine; one call per tick.

@@ -19,7 +19,7 @@ const typename ModelT::MassMatrix& crbaFromKinematics(const ModelT& model, Data<
   for (int i = 0; i < ModelT::nj; ++i) {
     const int ki = ModelT::vIndex(i);
     Force F = data.Ycrb[i] * Motion(model.joint_axis[i], Vec3::Zero());
-    M(ki, ki) = model.joint_axis[i].dot(F.n);
+    M(ki, ki) = model.joint_axis[i].dot(F.n) + model.armature[i];  // rotor inertia on the diagonal
     int j = i;
     for (int p = ModelT::parent(j); p >= 0; j = p, p = ModelT::parent(j)) {
       F = actForce(data.liMi[j], F);

@@ -49,6 +49,15 @@ struct Model {
   JointVector q_max = JointVector::Constant(1e10);
   JointVector v_max = JointVector::Constant(1e10);
   JointVector tau_max = JointVector::Constant(1e10);
+  /// Actuator model (what the rigid bodies leave out), per joint: viscous
+  /// damping (N m s/rad) and Coulomb friction (N m) from the URDF's
+  /// <dynamics damping friction>, used by the joint command's friction
+  /// compensation; armature (kg m^2) = reflected rotor inertia N^2 I_rotor,
+  /// added to M's joint diagonal by crba (URDF has no tag for it: set it
+  /// after loading, or UrdfOptions::armature).
+  JointVector damping = JointVector::Zero();
+  JointVector friction = JointVector::Zero();
+  JointVector armature = JointVector::Zero();
 
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
 

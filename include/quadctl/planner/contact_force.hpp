@@ -69,14 +69,15 @@ struct PdGains {
     return g;
   }
   /// Defaults, tuned on that closed-loop rig: every axis near critical
-  /// damping. x/y Kp 30, Kd 12 (zeta 1.1: returns after a kick, the
-  /// foothold heuristic does the stepping); z Kp 400, Kd 40 (zeta 1, the
+  /// damping. x/y Kp 30, Kd 25 (Kd 12, zeta 1.1, until issue 9: with the
+  /// contact forces weighted up in the WBC, Kd 12 let the A1 fall in the
+  /// turn scenario in Simbody; Kd 25 passes it); z Kp 400, Kd 40 (zeta 1, the
   /// Table 2 stiffness); roll/pitch Kp 300, Kd 35 (zeta 1; the body inertia
   /// is small, so stiff attitude costs little force); yaw Kp 100, Kd 20.
   static PdGains tuned() {
     PdGains g;
     g.kp << 30, 30, 400, 300, 300, 100;
-    g.kd << 12, 12, 40, 35, 35, 20;
+    g.kd << 25, 25, 40, 35, 35, 20;
     return g;
   }
 };

@@ -88,8 +88,9 @@ struct WbcConfig {
   using JointVector = Eigen::Matrix<double, Nj, 1>;
 
   WbcMode mode = WbcMode::Hierarchical;
-  /// Priority and weight per TaskId; default Table 3.
-  std::array<TaskSetting, kTaskCount> tasks = table3();
+  /// Priority and weight per TaskId; default: Table 3's priorities with the
+  /// planner's contact forces weighted up (robustTable3()).
+  std::array<TaskSetting, kTaskCount> tasks = robustTable3();
   WbcGains gains;
 
   // Limits.
@@ -112,6 +113,24 @@ struct WbcConfig {
 
   TaskSetting& task(TaskId id) { return tasks[static_cast<int>(id)]; }
   const TaskSetting& task(TaskId id) const { return tasks[static_cast<int>(id)]; }
+
+  /// Table 3's priorities with weights for a robot that is not its model
+  /// (issue 9, docs/robustness.md): contact-force tracking 3.0 (Table 3:
+  /// 0.15), CoM 0.1 (1.0) and orientation 0.1 (0.5). Priority 2 has 18
+  /// rows of rank 12, so its weights decide how far the base follows the
+  /// planner's single-rigid-body forces (their PD acts on the composite
+  /// inertia, 0.15 kg m^2 on the A1) or the WBC's own acceleration tasks
+  /// (which act on the trunk's effective inertia, ~0.04 kg m^2 with four
+  /// feet planted). Measured on the A1 in Simbody, standing: roll
+  /// stiffness 4 N m/rad with Table 3, 36 with these weights (ideal
+  /// plant), 45 on the realistic plant.
+  static std::array<TaskSetting, kTaskCount> robustTable3() {
+    std::array<TaskSetting, kTaskCount> t = table3();
+    t[static_cast<int>(TaskId::ComPosition)].weight = 0.1;
+    t[static_cast<int>(TaskId::BaseOrientation)].weight = 0.1;
+    t[static_cast<int>(TaskId::ContactForceRegularisation)].weight = 3.0;
+    return t;
+  }
 
   /// Table 3 of the paper (priority 0 highest).
   static std::array<TaskSetting, kTaskCount> table3() {

@@ -5,6 +5,7 @@
 // feet, SRB forces) and the whole-body controller's contact forces.
 // The configuration is quadctl's defaults (makeControllerConfig) unless a
 // tuned one is passed; see docs/simulation.md for what was tried.
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ class QuadctlController : public ControllerBase<ModelT> {
   ///   table2    the paper's Table 2 planner PD gains (PdGains::table2())
   ///   table1    the paper's Table 1 SRB inertia instead of the composite one
   ///   weighted  one weighted QP instead of the strict hierarchy
+  ///   paper     Table 3's weights as printed, no joint friction feed-forward
+  ///             (the controller before issue 9)
   /// Returns false for an unknown name.
   /// ctrl_mu > 0: the friction coefficient of the planner's and the WBC's
   /// pyramids (default 0.6), e.g. 0.6 / sqrt(2) to inscribe the pyramid in the
@@ -46,6 +49,68 @@ class QuadctlController : public ControllerBase<ModelT> {
     return true;
   }
 
+  /// One "key=value" override of a configuration (quadctl_sim --set), for
+  /// experiments from the command line. Vector keys take one value (all
+  /// axes) or three comma-separated ones. Keys:
+  ///   wbc.com_kp wbc.com_kd wbc.ori_kp wbc.ori_kd wbc.swing_kp wbc.swing_kd
+  ///   task.<task-name>.priority task.<task-name>.weight   (names: wbc::toString(TaskId))
+  ///   stance_kp stance_kd swing_kp swing_kd damping_kd    (joint gains, every joint)
+  ///   friction_comp coulomb_velocity                       (joint friction feed-forward)
+  ///   planner.kp.<i> planner.kd.<i>                        (SRB PD, i = 0..5: x y z roll pitch yaw)
+  /// Returns false (with a message in err) for an unknown key or a bad value.
+  static bool applySetting(Config& cfg, const std::string& kv, std::string& err) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) {
+      err = "expected key=value, got '" + kv + "'";
+      return false;
+    }
+    const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
+    std::vector<double> x;
+    for (size_t i = 0; i <= v.size();) {
+      const size_t j = std::min(v.find(',', i), v.size());
+      char* end = nullptr;
+      const std::string tok = v.substr(i, j - i);
+      const double d = std::strtod(tok.c_str(), &end);
+      if (tok.empty() || end == tok.c_str() || *end != 0 || !std::isfinite(d)) {
+        err = "bad number '" + tok + "' in '" + kv + "'";
+        return false;
+      }
+      x.push_back(d);
+      i = j + 1;
+    }
+    auto vec3 = [&](quadctl::Vec3& t) {
+      if (x.size() == 1) t.setConstant(x[0]);
+      else if (x.size() == 3) t = quadctl::Vec3(x[0], x[1], x[2]);
+      else return false;
+      return true;
+    };
+    auto& g = cfg.wbc.gains;
+    if (k == "wbc.com_kp") return vec3(g.com_kp);
+    if (k == "wbc.com_kd") return vec3(g.com_kd);
+    if (k == "wbc.ori_kp") return vec3(g.ori_kp);
+    if (k == "wbc.ori_kd") return vec3(g.ori_kd);
+    if (k == "wbc.swing_kp") return vec3(g.swing_kp);
+    if (k == "wbc.swing_kd") return vec3(g.swing_kd);
+    if (k == "stance_kp") return cfg.gains.stance.kp.setConstant(x[0]), true;
+    if (k == "stance_kd") return cfg.gains.stance.kd.setConstant(x[0]), true;
+    if (k == "swing_kp") return cfg.gains.swing.kp.setConstant(x[0]), true;
+    if (k == "swing_kd") return cfg.gains.swing.kd.setConstant(x[0]), true;
+    if (k == "damping_kd") return cfg.gains.damping.kd.setConstant(x[0]), true;
+    if (k == "friction_comp") return cfg.gains.friction_compensation = x[0], true;
+    if (k == "coulomb_velocity") return cfg.gains.coulomb_velocity = x[0], true;
+    for (int i = 0; i < 6; ++i) {
+      if (k == "planner.kp." + std::to_string(i)) return cfg.planner.force.gains.kp[i] = x[0], true;
+      if (k == "planner.kd." + std::to_string(i)) return cfg.planner.force.gains.kd[i] = x[0], true;
+    }
+    for (int t = 0; t < quadctl::wbc::kTaskCount; ++t) {
+      const std::string n = std::string("task.") + quadctl::wbc::toString(static_cast<quadctl::wbc::TaskId>(t));
+      if (k == n + ".priority") return cfg.wbc.tasks[t].priority = static_cast<int>(x[0]), true;
+      if (k == n + ".weight") return cfg.wbc.tasks[t].weight = x[0], true;
+    }
+    err = "unknown key '" + k + "'";
+    return false;
+  }
+
  private:
   static bool presetOnly(const ModelT& model, const std::string& preset, Config& cfg) {
     cfg = quadctl::control::makeControllerConfig(model);
@@ -57,6 +122,11 @@ class QuadctlController : public ControllerBase<ModelT> {
     if (preset == "table1") {
       cfg.srb_inertia = quadctl::control::SrbInertiaSource::Table1;
       quadctl::control::configureFromModel(model, cfg);
+      return true;
+    }
+    if (preset == "paper") {  // the paper's Table 3 weights, no joint friction feed-forward
+      cfg.wbc.tasks = quadctl::wbc::WbcConfig<nj>::table3();
+      cfg.gains.friction_compensation = 0.0;
       return true;
     }
     if (preset == "weighted") {
