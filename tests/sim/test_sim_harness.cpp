@@ -87,14 +87,40 @@ TEST_CASE("q_des is advanced by v_des over the hold, PD evaluated continuously")
   sim.initialize(standingQ(sim, c, 1.0), A1::TangentVector::Zero(), cmd);  // in the air
   double dem, app;
   // At t0 + 1 ms with q = q_des(t0): the error is v_des * 1 ms (advanced) or 0 (held).
-  MotorForceImpl<12> m(sim.robot().matter, {}, a1().tau_max, 0.0, true);
+  PlantConfig frictionless;
+  frictionless.damping = 0.0;
+  MotorForceImpl<12> m(sim.robot().matter, {}, a1().tau_max, frictionless, true);
   m.setCommand(cmd, 0.0);
   m.torque(0, cmd.q_des[0], 0.0, 0.001, dem, app);
   CHECK(dem == doctest::Approx(20.0 * 0.001));
-  MotorForceImpl<12> h(sim.robot().matter, {}, a1().tau_max, 0.0, false);
+  MotorForceImpl<12> h(sim.robot().matter, {}, a1().tau_max, frictionless, false);
   h.setCommand(cmd, 0.0);
   h.torque(0, cmd.q_des[0], 0.0, 0.001, dem, app);
   CHECK(dem == doctest::Approx(0.0));
+}
+
+TEST_CASE("plant joint model: viscous + smooth Coulomb friction after saturation, torque-speed line") {
+  PlantConfig p;
+  plantPreset("realistic", p);
+  Simulation<A1> sim(a1(), SimConfig());
+  MotorCommand<12> cmd;
+  cmd.tau_ff.setConstant(100.0);  // beyond every effort limit
+  MotorForceImpl<12> m(sim.robot().matter, {}, a1().tau_max, p, false);
+  m.setCommand(cmd, 0.0);
+  double dem, app;
+  // Below the torque-speed knee: full effort, then friction -D qd - Fc tanh(qd / v_c).
+  m.torque(0, 0.0, 2.0, 0.0, dem, app);
+  CHECK(dem == doctest::Approx(100.0));
+  CHECK(app == doctest::Approx(a1().tau_max[0] - 1.5 * 2.0 - 0.25 * std::tanh(2.0 / 0.02)));
+  // Motoring at 15.5 rad/s: the limit falls linearly from 10 to 21 rad/s.
+  m.torque(0, 0.0, 15.5, 0.0, dem, app);
+  CHECK(app == doctest::Approx(a1().tau_max[0] * (21.0 - 15.5) / 11.0 - 1.5 * 15.5 - 0.25 * std::tanh(15.5 / 0.02)));
+  // Braking (torque against the motion) is not speed-limited.
+  m.torque(0, 0.0, -15.5, 0.0, dem, app);
+  CHECK(app == doctest::Approx(a1().tau_max[0] + 1.5 * 15.5 + 0.25 * std::tanh(15.5 / 0.02)));
+  // Coulomb is continuous through zero velocity.
+  CHECK(p.frictionTorque(0.0) == 0.0);
+  CHECK(p.frictionTorque(1e-3) == doctest::Approx(-1.5e-3 - 0.25 * std::tanh(0.05)));
 }
 
 TEST_CASE("a 160 N x 50 ms push delivers 8 N s to the robot") {
