@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 
 #include "quadctl/qp/qp.hpp"
 
@@ -10,7 +11,6 @@ using namespace quadctl::qp;
 
 namespace {
 using S2 = Solver<2, 2, 3>;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // min 1/2 x1^2 - x2 (flat, descending in x2).
 S2::ProblemType flatDescent() {

@@ -211,6 +211,7 @@ class Controller {
   wbc::WbcReference<kLegs> ref_;
   typename ModelT::ConfigVector q_ = ModelT::ConfigVector::Zero();
   typename ModelT::TangentVector v_ = ModelT::TangentVector::Zero();
+  JointVector w_ref_ = JointVector::Zero();  // reference joint velocity of the friction feed-forward
   Output out_, candidate_, last_valid_;
   bool have_last_valid_ = false;
   bool reset_planner_ = true;
@@ -319,7 +320,9 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept 
     dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);
 
     if (fault == SafetyReason::None) {
-      hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, planner_.params().dt, candidate_);
+      referenceJointVelocity(model_, data_, ref_, 1e-4, w_ref_);
+      hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, planner_.params().dt, candidate_,
+                         &w_ref_);
       if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
     }
   }

@@ -9,10 +9,15 @@
 // Kp and Kd are per joint, chosen per leg from the stance or swing gains.
 // Joint friction compensation (not in the paper): the rigid-body torque
 // tau* does not include the gearbox's friction, so
-//   tau_ff = tau* + c (D v_des + Fc tanh(v_des / v_c))
+//   tau_ff = tau* + c (D w + Fc tanh(w / v_c))
 // with D, Fc the model's <dynamics> damping and friction, c the
-// compensation fraction (JointGainConfig::friction_compensation). v_des,
-// not the measured velocity, so that encoder noise is not fed back; the
+// compensation fraction (JointGainConfig::friction_compensation) and w the
+// reference joint velocity (referenceJointVelocity below: what the planned
+// base and swing-foot motion asks of each joint). A velocity from the
+// reference, not v_des = v + vdot dt, because v_des is the measured velocity
+// plus one tick: feeding D v_des forward is positive velocity feedback, and a
+// D larger than the robot's own damping minus Kd destabilises the stance
+// legs. From the reference, a wrong D costs tracking, never stability. The
 // tanh keeps the Coulomb term continuous through zero velocity.
 // q_des, v_des and tau_ff are clamped to the model's joint limits.
 #include <algorithm>
@@ -69,13 +74,41 @@ struct JointGainConfig {
   double coulomb_velocity = 0.05;      ///< v_c, rad/s: width of the Coulomb term's tanh
 };
 
+/// Reference joint velocity w of every leg: the joint velocity that moves
+/// the base with the reference twist (com_vel, omega; the CoM velocity stands
+/// in for the base origin's) while each stance foot stays still and each
+/// swing foot follows its reference velocity:
+///   J_l w_l = v_foot_ref - J_b,l [v_ref; omega_ref]
+/// with J_foot = [J_b,l  J_l] (world frame, v = [v_lin; omega] world). A
+/// damped least-squares solve (mu) keeps a straight leg finite. Needs
+/// data.J_foot (computeRobotTerms).
+template <class ModelT, class DataT, class RefT>
+void referenceJointVelocity(const ModelT& model, const DataT& data, const RefT& ref, double mu,
+                            typename ModelT::JointVector& w) {
+  constexpr int J = ModelT::kJointsPerLeg;
+  Eigen::Matrix<double, 6, 1> twist;
+  twist << ref.com_vel, ref.omega;
+  for (int l = 0; l < ModelT::kLegs; ++l) {
+    Eigen::Matrix<double, 3, 1> rhs = -data.J_foot[l].template leftCols<6>() * twist;
+    if (!ref.stance[l]) rhs += ref.foot_vel[l];
+    const Eigen::Matrix<double, 3, J> Jl = data.J_foot[l].template block<3, J>(0, 6 + l * J);
+    Eigen::Matrix<double, J, J> A = Jl.transpose() * Jl;
+    A.diagonal().array() += mu;
+    w.template segment<J>(l * J) = A.ldlt().solve(Jl.transpose() * rhs);
+  }
+  for (int i = 0; i < ModelT::nj; ++i) w[i] = std::clamp(w[i], -model.v_max[i], model.v_max[i]);
+}
+
 /// Eqs. 59-61: fills cmd from the measured (q, v), the WBC's vdot and tau,
-/// the stance flags and dt. ModelT supplies sizes and joint limits.
+/// the stance flags and dt. ModelT supplies sizes and joint limits. w_ref is
+/// the reference joint velocity of the friction feed-forward
+/// (referenceJointVelocity); nullptr uses v_des.
 template <class ModelT>
 void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector& q,
                         const typename ModelT::TangentVector& v, const typename ModelT::TangentVector& vdot,
                         const typename ModelT::JointVector& tau, const std::array<bool, ModelT::kLegs>& stance,
-                        const JointGainConfig<ModelT::kJointsPerLeg>& gains, double dt, JointCommand<ModelT::nj>& cmd) {
+                        const JointGainConfig<ModelT::kJointsPerLeg>& gains, double dt, JointCommand<ModelT::nj>& cmd,
+                        const typename ModelT::JointVector* w_ref = nullptr) {
   constexpr int nj = ModelT::nj, J = ModelT::kJointsPerLeg;
   const auto qj = q.template tail<nj>();
   const auto vj = v.template tail<nj>();
@@ -85,7 +118,7 @@ void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector
     const double qd = qj[i] + vj[i] * dt + 0.5 * aj[i] * dt * dt;        // eq. 60
     cmd.v_des[i] = std::clamp(vd, -model.v_max[i], model.v_max[i]);
     cmd.q_des[i] = std::clamp(qd, model.q_min[i], model.q_max[i]);
-    const double w = cmd.v_des[i];
+    const double w = w_ref ? (*w_ref)[i] : cmd.v_des[i];
     const double friction = model.damping[i] * w + model.friction[i] * std::tanh(w / gains.coulomb_velocity);
     cmd.tau_ff[i] = std::clamp(tau[i] + gains.friction_compensation * friction, -model.tau_max[i], model.tau_max[i]);
   }
