@@ -259,8 +259,10 @@ def fig_torques(L, M, d):
     for l in range(4):
         for k in range(3):
             ax[l].plot(L["ts"], L["tau_%d" % (3 * l + k)], lw=0.7, label=names[k])
-        ax[l].axhline(33.5, color="tab:red", lw=0.6, ls="--")
-        ax[l].axhline(-33.5, color="tab:red", lw=0.6, ls="--")
+        # effort limits from metrics.json (older runs: the A1's 33.5 N m)
+        for lim in sorted(set(M.get("tau_max_Nm", [33.5] * 12)[3 * l:3 * l + 3])):
+            ax[l].axhline(lim, color="tab:red", lw=0.6, ls="--")
+            ax[l].axhline(-lim, color="tab:red", lw=0.6, ls="--")
         ax[l].set_ylabel(LEGS[l] + " [N m]")
     ax[0].legend(fontsize=7, ncol=3)
     ax[3].set_xlabel("t [s]")

@@ -1,6 +1,7 @@
-// quadctl_sim: the paper's Sect. 4 experiments on a simulated Unitree A1.
+// quadctl_sim: the paper's Sect. 4 experiments on a simulated Unitree A1
+// or Go2 (--robot, robots.hpp).
 //
-//   quadctl_sim --scenario {twist,turn,gaits,push,stand,all} --out DIR
+//   quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,all} --out DIR
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
 //               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
@@ -8,7 +9,9 @@
 //               [--plant NAME] [plant overrides, see usage()] [--kick MODE DIR IMPULSE]
 //
 // The plant defaults to `realistic` (plant.hpp): joint friction, damping,
-// rotor inertia and mass errors the controller's model does not have.
+// rotor inertia and mass errors the controller's model does not have, scaled
+// to the robot's actuators (adaptToRobot). Plant overrides are absolute, for
+// a reduction-1 joint (every A1 joint; the Go2's hip and thigh).
 //
 // Each scenario writes DIR/log.csv, DIR/metrics.json and (unless --no-plots)
 // PNG plots made by plot.py; with `all`, DIR/<scenario>/ for each and a
@@ -25,6 +28,7 @@
 #include <vector>
 
 #include "quadctl/io/urdf.hpp"
+#include "quadctl_sim/robots.hpp"
 #include "quadctl_sim/runner.hpp"
 #include "quadctl_sim/planner_jt_controller.hpp"
 #include "quadctl_sim/stand_controller.hpp"
@@ -40,17 +44,14 @@ QUADCTL_EXTERN_CONTROL_STACK(4, 3)
 #endif
 
 using namespace quadctl_sim;
+// Both robots are Model<4, 3>; the name is historical.
 using A1 = quadctl::Model<4, 3>;
-
-// Reflected rotor inertia of the A1's joints, kg m^2 (rotor ~1.2e-4 kg m^2
-// times the 9.1:1 gearbox squared); URDF has no tag for it.
-constexpr double kA1RotorInertia = 0.01;
 
 namespace {
 
 void usage() {
   std::fprintf(stderr,
-               "usage: quadctl_sim --scenario {twist,turn,gaits,push,stand,all} --out DIR [--duration S]\n"
+               "usage: quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,all} --out DIR [--duration S]\n"
                "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,planner-jt,stand,limp}]\n"
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
   std::string scenario, out, controller_name, preset = "default";
   double ctrl_mu = 0.0;
   RunOptions opt;
-  plantPreset("realistic", opt.sim.plant);  // the default plant (plant.hpp)
+  std::string robot_name = "a1", plant_name = "realistic";  // the default plant (plant.hpp)
   std::vector<std::pair<std::string, std::string>> plant_overrides;
   std::string kick_mode, kick_dir;
   double kick_impulse = 0.0;
@@ -131,6 +132,7 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--scenario") scenario = next();
+    else if (a == "--robot") robot_name = next();
     else if (a == "--out") out = next();
     else if (a == "--duration") opt.duration = std::atof(next().c_str());
     else if (a == "--no-plots") plots = false;
@@ -147,13 +149,8 @@ int main(int argc, char** argv) {
     else if (a == "--fixed-step") opt.sim.fixed_step = std::atof(next().c_str());
     else if (a == "--accuracy") opt.sim.accuracy = std::atof(next().c_str());
     else if (a == "--quiet") opt.verbose = false;
-    else if (a == "--plant") {
-      const std::string n = next();
-      if (!plantPreset(n, opt.sim.plant)) {
-        std::fprintf(stderr, "unknown plant preset %s (ideal, realistic, envelope-low, envelope-high)\n", n.c_str());
-        return 2;
-      }
-    } else if (a == "--damping" || a == "--coulomb" || a == "--rotor-inertia" || a == "--trunk-mass-scale" ||
+    else if (a == "--plant") plant_name = next();
+    else if (a == "--damping" || a == "--coulomb" || a == "--rotor-inertia" || a == "--trunk-mass-scale" ||
                a == "--leg-mass-scale" || a == "--payload" || a == "--payload-x" || a == "--payload-y" ||
                a == "--latency" || a == "--plant-seed" || a == "--link-sigma" || a == "--tau-scale")
       plant_overrides.emplace_back(a, next());
@@ -192,6 +189,27 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  RobotProfile robot;
+  if (!robotProfile(robot_name, robot)) {
+    std::fprintf(stderr, "unknown robot %s (a1, go2)\n", robot_name.c_str());
+    return 2;
+  }
+  std::unique_ptr<A1> model_storage;
+  try {
+    model_storage = std::make_unique<A1>(quadctl::loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/" + robot.urdf).model);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadctl_sim: %s\n", e.what());
+    return 2;
+  }
+  const ActuatorFigures actuators = actuatorsFor(robot, *model_storage);
+  if (!plantPreset(plant_name, opt.sim.plant)) {
+    std::fprintf(stderr, "unknown plant preset %s (ideal, realistic, envelope-low, envelope-high)\n", plant_name.c_str());
+    return 2;
+  }
+  adaptToRobot(opt.sim.plant, actuators);
+  opt.sim.fall_geometry = robot.fall;
+  opt.fall_height_ratio = 0.5;  // of the controller's nominal standing height (0.15 m on the A1)
+  opt.robot = robot.name;
   // Per-parameter plant overrides apply on top of the preset, in order.
   for (const auto& [k, v] : plant_overrides) {
     PlantConfig& p = opt.sim.plant;
@@ -229,15 +247,15 @@ int main(int argc, char** argv) {
   else names = {scenario};
 
   try {
-    const auto loaded = quadctl::loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf");
-    A1 model_storage = loaded.model;
     // The controller's actuator model: the URDF's <dynamics> (damping,
-    // friction) and the A1's reflected rotor inertia unless overridden.
-    if (ctrl_armature < 0) ctrl_armature = kA1RotorInertia;
-    model_storage.armature.setConstant(ctrl_armature);
-    if (ctrl_damping >= 0) model_storage.damping.setConstant(ctrl_damping);
-    if (ctrl_friction >= 0) model_storage.friction.setConstant(ctrl_friction);
-    const A1& model = model_storage;
+    // friction) and the robot's reflected rotor inertia (robots.hpp) unless
+    // overridden.
+    for (int i = 0; i < A1::nj; ++i)
+      model_storage->armature[i] = ctrl_armature >= 0 ? ctrl_armature
+                                                      : actuators.rotor_inertia * std::pow(actuators.reduction[i % 3], 2);
+    if (ctrl_damping >= 0) model_storage->damping.setConstant(ctrl_damping);
+    if (ctrl_friction >= 0) model_storage->friction.setConstant(ctrl_friction);
+    const A1& model = *model_storage;
     std::vector<RunResult> results;
     std::vector<std::string> dirs;
     bool all_pass = true;
@@ -267,8 +285,8 @@ int main(int argc, char** argv) {
       RunOptions o = opt;
       o.out_dir = dir;
       if (o.verbose)
-        std::printf("[%s] %s (controller: %s, plant: %s, %.1f s)\n", n.c_str(), sc.description.c_str(),
-                    ctrl->name().c_str(), o.sim.plant.name.c_str(),
+        std::printf("[%s] %s (robot: %s, controller: %s, plant: %s, %.1f s)\n", n.c_str(), sc.description.c_str(),
+                    robot.name.c_str(), ctrl->name().c_str(), o.sim.plant.name.c_str(),
                     o.duration > 0 ? std::min(o.duration, sc.duration) : sc.duration);
       std::fflush(stdout);
       RunResult r = runScenario(model, *ctrl, sc, o);

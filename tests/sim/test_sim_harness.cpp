@@ -1,12 +1,13 @@
 // The Simbody harness itself (simbody_demo/include/quadctl_sim): standing
 // with the fallback controller, torque saturation, push impulse, fall
-// detection, contact sensing.  The scenario tests are CTest runs of
+// detection, contact sensing, the plant scaled to the Go2.  The scenario tests are CTest runs of
 // quadctl_sim (tests/sim/CMakeLists.txt).
 #include <doctest/doctest.h>
 
 #include "quadctl/dynamics/center_of_mass.hpp"
 #include "quadctl/dynamics/kinematics.hpp"
 #include "quadctl/io/urdf.hpp"
+#include "quadctl_sim/robots.hpp"
 #include "quadctl_sim/runner.hpp"
 #include "quadctl_sim/stand_controller.hpp"
 #include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
@@ -166,4 +167,90 @@ TEST_CASE("measured contact forces: feet only, on the ground, weight carried") {
   }
   CHECK(fz > 0.0);
   CHECK_FALSE(sim.checkFall().fell);
+}
+
+namespace {
+
+const A1& go2() {
+  static const A1 m = quadctl::loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/go2/go2.urdf").model;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("plant presets scaled to a robot: the A1 unchanged, the Go2 by its ratings and calf reduction") {
+  RobotProfile a1p, go2p;
+  REQUIRE(robotProfile("a1", a1p));
+  REQUIRE(robotProfile("go2", go2p));
+  CHECK_FALSE(robotProfile("b1", go2p));
+  REQUIRE(robotProfile("go2", go2p));
+  PlantConfig ref, p;
+  plantPreset("realistic", ref);
+  // The A1's figures derived from its URDF give factors of exactly 1.
+  p = ref;
+  adaptToRobot(p, actuatorsFor(a1p, a1()));
+  CHECK(p.damping == ref.damping);
+  CHECK(p.coulomb == ref.coulomb);
+  CHECK(p.rotor_inertia == ref.rotor_inertia);
+  CHECK(p.gear_ratio == ref.gear_ratio);
+  CHECK(p.speed_knee == ref.speed_knee);
+  CHECK(p.speed_max == ref.speed_max);
+  for (int i = 0; i < 12; ++i) CHECK(p.frictionTorque(0.7, i) == ref.frictionTorque(0.7));
+  // Go2: hip and thigh 23.7 N m / 30.1 rad/s, calf 45.43 N m / 15.70 rad/s.
+  const ActuatorFigures a = actuatorsFor(go2p, go2());
+  CHECK(a.torque_rating == doctest::Approx(23.7));
+  CHECK(a.speed_rating == doctest::Approx(30.1));
+  CHECK(a.reduction[0] == 1.0);
+  CHECK(a.reduction[1] == 1.0);
+  const double rc = 45.43 / 23.7;
+  CHECK(a.reduction[2] == doctest::Approx(rc));
+  CHECK(a.reduction[2] == doctest::Approx(30.1 / 15.70).epsilon(1e-3));  // the velocities agree
+  p = ref;
+  adaptToRobot(p, a);
+  CHECK(p.damping == doctest::Approx(1.5 * 23.7 / 33.5));
+  CHECK(p.coulomb == doctest::Approx(0.25 * 23.7 / 33.5));
+  CHECK(p.rotorInertiaOf(0) == doctest::Approx(1.11842e-4 * 6.33 * 6.33));
+  CHECK(p.rotorInertiaOf(5) == doctest::Approx(1.11842e-4 * 6.33 * 6.33 * rc * rc));  // FR calf
+  CHECK(p.gearRatioOf(8) == doctest::Approx(6.33 * rc));                             // RL calf
+  // Friction: the calf's is the hip's times the reduction (same fraction of its rating).
+  CHECK(p.frictionTorque(0.5, 2) == doctest::Approx(rc * p.frictionTorque(0.5, 0)));
+  CHECK(p.frictionTorque(0.5, 11) == doctest::Approx(rc * p.frictionTorque(0.5, 1)));
+  // Torque-speed line: zero at each joint's URDF velocity limit, full below the knee.
+  CHECK(p.torqueLimit(23.7, 1.0, 30.1, 0) == doctest::Approx(0.0).scale(1.0));
+  CHECK(p.torqueLimit(45.43, 1.0, 15.70, 2) < 0.05);  // 15.70 x 1.917 = 30.095 at the motor
+  CHECK(p.torqueLimit(45.43, 1.0, 7.0, 2) == doctest::Approx(45.43));
+  CHECK(p.torqueLimit(45.43, 1.0, 10.0, 2) < 0.75 * 45.43);  // above its knee, 14.33 / 1.917 = 7.5 rad/s
+  CHECK(p.torqueLimit(23.7, 1.0, 10.0, 1) == doctest::Approx(23.7));
+}
+
+TEST_CASE("Go2 plant with per-joint rotors: the calf rotor turns at 6.33 x 1.917 the joint speed") {
+  PlantConfig p;
+  plantPreset("realistic", p);
+  RobotProfile r;
+  REQUIRE(robotProfile("go2", r));
+  adaptToRobot(p, actuatorsFor(r, go2()));
+  SimConfig cfg;
+  cfg.plant = p;
+  cfg.fall_geometry = r.fall;
+  Simulation<A1> sim(go2(), cfg);
+  REQUIRE(sim.robot().rotors.size() == 12u);
+  StandController<A1> c(go2());
+  A1::ConfigVector q = quadctl::neutralConfiguration(go2());
+  q.tail<12>() = c.nominalJoints();
+  q[2] = sim.standingBaseHeight(q) + 1.0;  // in the air
+  A1::TangentVector v = A1::TangentVector::Zero();
+  v[6 + 2] = 1.0;  // FL calf
+  v[6 + 1] = 0.5;  // FL thigh
+  sim.initialize(q, v, MotorCommand<12>());
+  const SimTK::State& s = sim.integrator().getState();
+  sim.robot().system.realize(s, SimTK::Stage::Velocity);
+  CHECK(sim.robot().rotors[2].getOneU(s, 0) == doctest::Approx(6.33 * 45.43 / 23.7));
+  CHECK(sim.robot().rotors[1].getOneU(s, 0) == doctest::Approx(0.5 * 6.33));
+  // The Go2's fall shapes: standing is not a fall, a trunk on the ground is.
+  q[2] -= 1.0;
+  sim.initialize(q, A1::TangentVector::Zero(), MotorCommand<12>());
+  CHECK_FALSE(sim.checkFall().fell);
+  q[2] = 0.05;
+  sim.initialize(q, A1::TangentVector::Zero(), MotorCommand<12>());
+  CHECK(sim.checkFall().fell);
 }

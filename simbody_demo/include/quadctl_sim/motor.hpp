@@ -65,13 +65,13 @@ class MotorForceImpl : public SimTK::Force::Custom::Implementation {
   /// Driver output of joint i at (q, qd, t): demanded (before saturation) and applied.
   void torque(int i, double q, double qd, double t, double& demanded, double& applied) const {
     if (!enabled_) {
-      demanded = applied = plant_.frictionTorque(qd);
+      demanded = applied = plant_.frictionTorque(qd, i);
       return;
     }
     const double qdes = cmd_.q_des[i] + (advance_ ? cmd_.v_des[i] * (t - t0_) : 0.0);
     demanded = cmd_.tau_ff[i] + cmd_.kp[i] * (qdes - q) + cmd_.kd[i] * (cmd_.v_des[i] - qd);
-    const double lim = plant_.torqueLimit(tau_max_[i], demanded, qd);
-    applied = std::clamp(demanded, -lim, lim) + plant_.frictionTorque(qd);
+    const double lim = plant_.torqueLimit(tau_max_[i], demanded, qd, i);
+    applied = std::clamp(demanded, -lim, lim) + plant_.frictionTorque(qd, i);
   }
 
   /// Both torque vectors at a state realised to Velocity.

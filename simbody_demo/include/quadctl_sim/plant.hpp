@@ -31,6 +31,9 @@
 // Presets (plantPreset): ideal (today's plant: the controller's model,
 // damping 0.01 from the URDF), realistic (the default for the demo and the
 // scenario tests), and the envelope corners used by scripts/sweep.py.
+// The presets' figures are the A1's; adaptToRobot() scales them to another
+// robot's actuators (ActuatorFigures, robots.hpp): the same kinds of error,
+// at the same fraction of that robot's torque rating and motor speed.
 #include <array>
 #include <cmath>
 #include <random>
@@ -49,6 +52,12 @@ struct PlantConfig {
   double coulomb_velocity = 0.02;   ///< rad/s, tanh width of the smooth Coulomb model
   double rotor_inertia = 0.0;       ///< kg m^2, reflected at the joint (N^2 I_rotor)
   double gear_ratio = 9.1;          ///< N, Unitree A1/Go1 joint gearbox
+  /// Further reduction of each leg joint (hip, thigh, calf) behind the same
+  /// motor and gearbox (the Go2's calf: 1.917, its linkage). At that joint
+  /// damping and Coulomb are multiplied by it (the same fraction of the
+  /// joint's torque rating), rotor inertia by its square, the rotor's speed
+  /// ratio by it, and the torque-speed line's speeds divided by it.
+  std::array<double, 3> reduction{1.0, 1.0, 1.0};
   // Masses.
   double trunk_mass_scale = 1.0;    ///< trunk mass (and inertia) factor
   double leg_mass_scale = 1.0;      ///< every leg link's mass (and inertia) factor
@@ -64,20 +73,27 @@ struct PlantConfig {
   double speed_max = 0.0;           ///< rad/s, zero torque (no-load speed)
   int latency_ticks = 0;            ///< control periods between a command and its application
 
-  /// Viscous + smooth Coulomb friction torque on a joint moving at qd.
-  double frictionTorque(double qd) const {
-    const double c = coulomb > 0.0 ? coulomb * std::tanh(qd / coulomb_velocity) : 0.0;
-    return -damping * qd - c;
+  /// reduction[] of joint i (joints numbered leg by leg, three per leg).
+  double reductionOf(int joint) const { return reduction[static_cast<size_t>(joint) % reduction.size()]; }
+  /// Viscous + smooth Coulomb friction torque on joint `joint` moving at qd.
+  double frictionTorque(double qd, int joint = 0) const {
+    const double r = reductionOf(joint);
+    const double c = coulomb > 0.0 ? r * coulomb * std::tanh(qd / coulomb_velocity) : 0.0;
+    return -r * damping * qd - c;
   }
-  /// Torque the motor can deliver in the direction of tau at speed qd.
-  double torqueLimit(double tau_max, double tau, double qd) const {
+  /// Torque the motor of joint `joint` can deliver in the direction of tau at speed qd.
+  double torqueLimit(double tau_max, double tau, double qd, int joint = 0) const {
     double lim = tau_scale * tau_max;
     if (speed_max > 0.0 && tau * qd > 0.0) {
-      const double s = std::abs(qd);
+      const double r = reductionOf(joint);
+      const double s = std::abs(qd) * r;  // at the motor, in the units of a reduction-1 joint
       if (s > speed_knee) lim *= std::max(0.0, (speed_max - s) / std::max(1e-9, speed_max - speed_knee));
     }
     return lim;
   }
+  /// Reflected rotor inertia and rotor speed ratio of joint i.
+  double rotorInertiaOf(int joint) const { return rotor_inertia * reductionOf(joint) * reductionOf(joint); }
+  double gearRatioOf(int joint) const { return gear_ratio * reductionOf(joint); }
   bool hasRotors() const { return rotor_inertia > 0.0; }
 };
 
@@ -122,6 +138,38 @@ inline bool plantPreset(const std::string& name, PlantConfig& p) {
     return true;
   }
   return false;
+}
+
+/// A robot's actuators, relative to the joint with the lowest torque rating
+/// ("reduction 1"; every joint of the A1, the Go2's hip and thigh): what the
+/// plant needs that a URDF has no tag for. robots.hpp gives the figures.
+struct ActuatorFigures {
+  double rotor_inertia = 0.01;       ///< kg m^2 reflected at a reduction-1 joint (N^2 I_rotor)
+  double gear_ratio = 9.1;           ///< motor gearbox
+  std::array<double, 3> reduction{1.0, 1.0, 1.0};  ///< per leg joint, plant.hpp PlantConfig::reduction
+  double torque_rating = 33.5;       ///< N m, URDF effort of a reduction-1 joint
+  double speed_rating = 21.0;        ///< rad/s, URDF velocity of a reduction-1 joint
+};
+
+/// The A1's figures, which the presets are written for.
+inline ActuatorFigures a1Actuators() { return ActuatorFigures(); }
+
+/// Scales a preset (A1 figures) to robot `a`: damping and Coulomb with the
+/// torque rating, rotor inertia to the robot's reflected rotor inertia
+/// (the preset's factor on the A1's 0.01 kept: envelope-high is 1.5x), the
+/// torque-speed line with the speed rating. For the A1 itself every factor
+/// is exactly 1.
+inline void adaptToRobot(PlantConfig& p, const ActuatorFigures& a) {
+  const ActuatorFigures ref = a1Actuators();
+  const double ft = a.torque_rating / ref.torque_rating;
+  const double fs = a.speed_rating / ref.speed_rating;
+  p.damping *= ft;
+  p.coulomb *= ft;
+  p.rotor_inertia *= a.rotor_inertia / ref.rotor_inertia;
+  p.gear_ratio = a.gear_ratio;
+  p.reduction = a.reduction;
+  p.speed_knee *= fs;
+  p.speed_max *= fs;
 }
 
 /// The plant's rigid bodies: the controller's model with the mass errors of p

@@ -41,6 +41,10 @@ struct RunOptions {
   int log_every = 1;          ///< log one row every N ticks
   bool verbose = true;
   bool strict_modes = true;   ///< gates.hpp: fail on QP failures and safe-mode ticks
+  /// > 0: fall height = this times the controller's nominal standing height
+  /// (instead of sim.fall_height), so it follows the robot.
+  double fall_height_ratio = 0.0;
+  std::string robot = "a1";   ///< for metrics.json
 };
 
 struct RunResult {
@@ -76,6 +80,7 @@ void writeMetricsJson(const std::string& path, const Scenario& sc, const Control
                       const RunResult& res, const RunOptions& opt, const Simulation<ModelT>& sim) {
   JsonWriter j;
   j.str("scenario", sc.name);
+  j.str("robot", opt.robot);
   j.str("description", sc.description);
   j.str("controller", ctrl.name());
   j.boolean("pass", res.pass);
@@ -118,6 +123,16 @@ void writeMetricsJson(const std::string& path, const Scenario& sc, const Control
   j.integer("plant_seed", p.seed);
   j.num("plant_mass_kg", sim.plantMass());
   j.num("model_mass_kg", sim.model().totalMass());
+  j.num("fall_height_m", sim.config().fall_height);
+  j.numList("tau_max_Nm", [&] {
+    std::vector<double> v;
+    for (int i = 0; i < ModelT::nj; ++i) v.push_back(sim.model().tau_max[i]);
+    return v;
+  }());
+  j.numList("plant_reduction", std::vector<double>(p.reduction.begin(), p.reduction.end()));
+  j.num("plant_gear_ratio", p.gear_ratio);
+  j.num("plant_speed_knee_radps", p.speed_knee);
+  j.num("plant_speed_max_radps", p.speed_max);
   j.numList("push_times_s", [&] {
     std::vector<double> v;
     for (const auto& q : sc.pushes) v.push_back(q.start);
@@ -142,7 +157,9 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   const double duration = opt.duration > 0 ? std::min(opt.duration, sc.duration) : sc.duration;
   const double dt = opt.sim.control_dt;
 
-  Simulation<ModelT> sim(model, opt.sim);
+  SimConfig simcfg = opt.sim;
+  if (opt.fall_height_ratio > 0.0) simcfg.fall_height = opt.fall_height_ratio * ctrl.nominalHeight();
+  Simulation<ModelT> sim(model, simcfg);
   Sensor<ModelT> sensor(opt.noise, SensorNoise(), opt.seed);
   quadctl::Data<ModelT> data(model);
 

@@ -34,6 +34,8 @@ struct SimbodyRobotOptions {
   /// modelled by geared rotor bodies (see plant.hpp).
   double rotor_inertia = 0.0;
   double gear_ratio = 9.1;
+  /// Per leg joint: inertia times r^2, gear ratio times r (plant.hpp PlantConfig::reduction).
+  std::array<double, 3> reduction{1.0, 1.0, 1.0};
 };
 
 template <class ModelT>
@@ -64,8 +66,12 @@ class SimbodyRobot {
       const Transform X_BM(axisToZ, Vec3(0));
       joints.emplace_back(parent, X_PF, bodyOf(model.body_inertia[i]), X_BM);
     }
-    gear_ratio_ = opt.gear_ratio;
-    if (opt.rotor_inertia > 0.0) addRotors(model, opt.rotor_inertia, opt.gear_ratio);
+    for (int i = 0; i < nj; ++i) {
+      const double r = opt.reduction[static_cast<size_t>(i) % opt.reduction.size()];
+      gear_ratio_[i] = opt.gear_ratio * r;
+      rotor_inertia_[i] = opt.rotor_inertia * r * r;
+    }
+    if (opt.rotor_inertia > 0.0) addRotors(model);
     if (opt.gravity) Force::UniformGravity(forces, matter, toVec3(model.gravity));
     if (opt.contact) {
       const auto& c = opt.contact_params;
@@ -102,7 +108,7 @@ class SimbodyRobot {
       joints[i].setOneQ(s, 0, q[7 + i]);
       joints[i].setOneU(s, 0, v[6 + i]);
     }
-    for (size_t i = 0; i < rotors.size(); ++i) rotors[i].setOneU(s, 0, gear_ratio_ * v[6 + i]);
+    for (size_t i = 0; i < rotors.size(); ++i) rotors[i].setOneU(s, 0, gear_ratio_[i] * v[6 + i]);
   }
 
   /// Read quadctl (q, v) from a Simbody state realised to Velocity.
@@ -162,12 +168,12 @@ class SimbodyRobot {
   // joint so that the joints' q and u keep their indices. The rotor's mass
   // (1 g) and transverse inertia are negligible; they only keep the body
   // non-degenerate.
-  void addRotors(const ModelT& model, double Ia, double N) {
+  void addRotors(const ModelT& model) {
     using namespace SimTK;
     rotors.reserve(nj);
-    const double Ir = Ia / (N * N);
-    const Body::Rigid rotor_body(MassProperties(1e-3, Vec3(0), Inertia(Ir)));
     for (int i = 0; i < nj; ++i) {
+      const double N = gear_ratio_[i];
+      const Body::Rigid rotor_body(MassProperties(1e-3, Vec3(0), Inertia(rotor_inertia_[i] / (N * N))));
       const int p = ModelT::parent(i);
       MobilizedBody& parent = p < 0 ? static_cast<MobilizedBody&>(base) : static_cast<MobilizedBody&>(joints[p]);
       const Rotation axisToZ(UnitVec3(toVec3(model.joint_axis[i])), ZAxis);
@@ -184,7 +190,8 @@ class SimbodyRobot {
   }
 
   ModelT model_;
-  double gear_ratio_ = 1.0;
+  std::array<double, nj> gear_ratio_{};     ///< rotor speed / joint speed, per joint
+  std::array<double, nj> rotor_inertia_{};  ///< reflected at the joint, per joint
   std::vector<int> feet_surface_;
 };
 

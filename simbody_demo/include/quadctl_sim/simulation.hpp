@@ -66,7 +66,8 @@ inline const char* toString(IntegratorType t) {
   return "?";
 }
 
-/// Collision shapes used only for the fall check (A1 URDF values).
+/// Collision shapes used only for the fall check (defaults: A1 URDF values;
+/// other robots: robots.hpp).
 struct FallGeometry {
   quadctl::Vec3 trunk_half_extents = quadctl::Vec3(0.1335, 0.097, 0.057);  ///< trunk box 0.267 x 0.194 x 0.114
   std::array<double, 3> link_radius{0.041, 0.017, 0.008};  ///< hip / thigh / calf collision half-thickness, m
@@ -139,6 +140,7 @@ class Simulation {
     ro.contact_params = cfg.contact;
     ro.rotor_inertia = cfg.plant.rotor_inertia;
     ro.gear_ratio = cfg.plant.gear_ratio;
+    ro.reduction = cfg.plant.reduction;
     robot_ = std::make_unique<SimbodyRobot<ModelT>>(plant_model_, ro);
     std::vector<SimTK::MobilizedBodyIndex> jidx;
     for (int i = 0; i < nj; ++i) jidx.push_back(robot_->joints[i].getMobilizedBodyIndex());
