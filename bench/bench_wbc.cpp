@@ -1,5 +1,5 @@
 // Whole-body controller and full control tick on the A1 (Google Benchmark).
-//   BM_RobotTerms          FK x2, CRBA, RNEA, foot/CoM Jacobians and drifts
+//   BM_RobotTerms          computeAllTerms: one FK pass, CRBA, RNEA, foot/CoM Jacobians and drifts
 //   BM_WbcStance4          robot terms + Table 3 tasks + hierarchy + eq. 32, four feet
 //   BM_WbcTrot             the same, two stance feet (a trot pair)
 //   BM_WbcTrot_Limits      trot with references beyond the limits (QP path)
@@ -40,7 +40,7 @@ struct WbcFixture {
     quadctl_bench::SyntheticTrot<A1> trot;
     std::array<bool, 4> c;
     trot.stateAt(m, 0.05, q, v, c);
-    wbc::computeRobotTerms(m, d, q, v);
+    computeAllTerms(m, d, q, v);
     ref.com_pos = d.com + scale * Vec3(0.01, -0.01, 0.01);
     ref.com_vel = Vec3(0.3, 0.0, 0.0);
     ref.R = d.oMb.R * expSO3(scale * Vec3(0.02, -0.03, 0.01));
@@ -63,14 +63,14 @@ void runWbc(benchmark::State& state, const std::array<bool, 4>& stance, double s
   w.config().mode = mode;
   int qps = 0;
   for (auto _ : state) {
-    wbc::computeRobotTerms(m, f.d, f.q, f.v);
+    computeAllTerms(m, f.d, f.q, f.v);
     const auto& s = w.solve(f.d, f.q, f.v, f.ref);
     benchmark::DoNotOptimize(s.tau.data());
-    qps = w.report().solver.qp_solves;
+    qps = w.summary().qp_solves;
   }
   if (!w.solution().success) state.SkipWithError("WBC failed");
   state.counters["qp_solves"] = qps;
-  state.counters["variables"] = w.report().num_variables;
+  state.counters["variables"] = w.summary().num_variables;
 }
 
 }  // namespace
@@ -79,7 +79,7 @@ static void BM_RobotTerms(benchmark::State& state) {
   const A1& m = a1();
   WbcFixture f({true, true, true, true}, 1.0);
   for (auto _ : state) {
-    wbc::computeRobotTerms(m, f.d, f.q, f.v);
+    computeAllTerms(m, f.d, f.q, f.v);
     benchmark::DoNotOptimize(f.d.M.data());
   }
 }

@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
       worst_cpu = cpu;
       worst_tick = k;
     }
-    (dg.wbc.solver.qp_solves > 0 ? cpu_qp : cpu_no_qp).push_back(cpu);
-    qp_ticks += dg.wbc.solver.qp_solves > 0;
-    backtracks += dg.wbc.solver.backtracks;
+    (dg.wbc.qp_solves > 0 ? cpu_qp : cpu_no_qp).push_back(cpu);
+    qp_ticks += dg.wbc.qp_solves > 0;
+    backtracks += dg.wbc.backtracks;
     safe_ticks += dg.safe_mode;
     ++stance_hist[dg.wbc.num_contacts];
   }

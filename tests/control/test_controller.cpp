@@ -147,7 +147,7 @@ TEST_CASE("controller: a whole tick is heap-free with 4, 2 and 0 stance feet") {
           s.time += 0.002;
           const auto& out = ctl.tick(s, cmd);
           all_ok = all_ok && out.allFinite() && !ctl.diagnostics().safe_mode;
-          stance_seen = ctl.wholeBodyController().report().num_contacts;
+          stance_seen = ctl.wholeBodyController().summary().num_contacts;
         }
         allocs = scope.allocations();
       }
@@ -177,7 +177,7 @@ TEST_CASE("controller: a whole tick is heap-free with 4, 2 and 0 stance feet") {
         st.time = k * 0.002;
         const auto& out = ctl2.tick(st, walk);
         CHECK(out.allFinite());
-        ++seen[ctl2.wholeBodyController().report().num_contacts];
+        ++seen[ctl2.wholeBodyController().summary().num_contacts];
       }
       allocs = scope.allocations();
     }
@@ -278,7 +278,7 @@ TEST_CASE("controller: bad inputs give a clear status and safe, bounded commands
       const auto& dg = ctl.diagnostics();
       CHECK((dg.reason == SafetyReason::WbcFailed));
       CHECK(!dg.wbc.success);
-      CHECK(dg.wbc.solver.failed_level >= 0);
+      CHECK(dg.wbc.failed_level >= 0);
       CHECK(bounded(m, out));
       CHECK((dg.mode == (k <= 3 ? SafetyMode::HoldLast : SafetyMode::Damping)));
     }
@@ -321,8 +321,8 @@ TEST_CASE("controller: weights, priorities and the mode change at run time witho
   ctl.tick(s, cmd);
   const auto& dg = ctl.diagnostics();
   CHECK(dg.wbc.success);
-  CHECK(dg.wbc.solver.num_levels == 3);
-  CHECK(dg.wbc.tasks[static_cast<int>(wbc::TaskId::Posture)].priority == 2);
+  CHECK(dg.wbc.num_levels == 3);
+  CHECK(ctl.wholeBodyController().report().tasks[static_cast<int>(wbc::TaskId::Posture)].priority == 2);
   CHECK(ctl.output().kp[0] == 5.0);
   CHECK(scope.allocations() == 0);
 }

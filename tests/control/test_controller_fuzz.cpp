@@ -122,7 +122,7 @@ TEST_CASE("controller heap scope: flight phases, hold-last and damping") {
         trot.stateAt(m, k * 0.002, st.q, st.v, st.contact);
         st.time = k * 0.002;
         finite = finite && ctl.tick(st, run).allFinite();
-        flight += ctl.diagnostics().wbc_ran && ctl.wholeBodyController().report().num_contacts == 0;
+        flight += ctl.diagnostics().wbc_ran && ctl.wholeBodyController().summary().num_contacts == 0;
       }
       allocs = scope.allocations();
     }

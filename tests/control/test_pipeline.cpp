@@ -255,7 +255,7 @@ TEST_CASE("pipeline: a whole tick is heap-free with 4, 2 and 0 feet in stance (c
       for (int k = 0; k < 20; ++k) {
         const auto& out = p.tick(r.s, stand);
         ok = ok && out.allFinite() && p.diagnostics().controller_ran;
-        seen = p.controller().wholeBodyController().report().num_contacts;
+        seen = p.controller().wholeBodyController().summary().num_contacts;
         r.advance(out, 0.002);
       }
       allocs = scope.allocations();

@@ -70,7 +70,7 @@ TEST_CASE("physics: eq. 29, stance feet fixed, limits hold on random A1 states (
       A1::ConfigVector q;
       A1::TangentVector v;
       randomNearNominal(m, rng, q, v);
-      wbc::computeRobotTerms(m, d, q, v);
+      computeAllTerms(m, d, q, v);
       const auto ref = nearbyReference(m, d, stance, rng);
       const auto& s = w.solve(d, q, v, ref);
       REQUIRE(s.success);
@@ -103,7 +103,7 @@ TEST_CASE("physics: impossible references -- the tasks lose, the constraints hol
       A1::ConfigVector q;
       A1::TangentVector v;
       randomNearNominal(m, rng, q, v);
-      wbc::computeRobotTerms(m, d, q, v);
+      computeAllTerms(m, d, q, v);
       auto ref = nearbyReference(m, d, stance, rng);
       std::uniform_real_distribution<double> u(-1.0, 1.0);
       ref.com_acc = Vec3(200.0 * u(rng), 200.0 * u(rng), 300.0 + 100.0 * u(rng));  // ~30 g
@@ -140,7 +140,7 @@ TEST_CASE("physics: forward dynamics with tau and lambda recovers vdot") {
       A1::ConfigVector q;
       A1::TangentVector v;
       randomNearNominal(m, rng, q, v);
-      wbc::computeRobotTerms(m, d, q, v);
+      computeAllTerms(m, d, q, v);
       const auto& s = w.solve(d, q, v, nearbyReference(m, d, stance, rng));
       REQUIRE(s.success);
       A1::TangentVector tau = A1::TangentVector::Zero();
@@ -168,7 +168,7 @@ TEST_CASE("hierarchy on the A1: matches the lexicographic solve, strict, priorit
       A1::ConfigVector q;
       A1::TangentVector v;
       randomNearNominal(m, rng, q, v);
-      wbc::computeRobotTerms(m, d, q, v);
+      computeAllTerms(m, d, q, v);
       auto ref = nearbyReference(m, d, stance, rng, trial % 2 ? 1.0 : 30.0);  // half of them beyond the limits
       w.config() = W::Config();
       REQUIRE(w.solve(d, q, v, ref).success);
@@ -258,7 +258,7 @@ TEST_CASE("weighted mode on the A1: hard constraints hold, converges to the hier
     A1::ConfigVector q;
     A1::TangentVector v;
     randomNearNominal(m, rng, q, v);
-    wbc::computeRobotTerms(m, d, q, v);
+    computeAllTerms(m, d, q, v);
     const auto ref = nearbyReference(m, d, stanceSets()[trial % 3], rng);  // 4 feet and trot pairs
     REQUIRE(wh.solve(d, q, v, ref).success);
     for (int k = 0; k < 4; ++k) {
@@ -292,7 +292,7 @@ TEST_CASE("the WBC solve is heap-free (hierarchical and weighted, 4, 2, 1 and 0 
     for (const auto& stance : stanceSets()) {
       auto ref = nearbyReference(m, d, stance, rng, 20.0);  // forces QPs and slacks too
       quadctl_test::NoHeapScope scope;
-      wbc::computeRobotTerms(m, d, q, v);
+      computeAllTerms(m, d, q, v);
       const bool ok = w.solve(d, q, v, ref).success;
       const long n = scope.allocations();
       CHECK(ok);

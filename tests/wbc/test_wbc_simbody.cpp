@@ -31,7 +31,7 @@ TEST_CASE("Simbody forward dynamics of (tau, lambda) reproduces the WBC accelera
       A1::ConfigVector q;
       A1::TangentVector v;
       randomNearNominal(m, rng, q, v);
-      wbc::computeRobotTerms(m, d, q, v);
+      computeAllTerms(m, d, q, v);
       const auto& sol = w.solve(d, q, v, nearbyReference(m, d, stance, rng, trial % 2 ? 1.0 : 20.0));
       REQUIRE(sol.success);
       sim.setState(s, q, v);

@@ -3,7 +3,7 @@
 //
 //   state (q, v, contact flags, time) + command (body twist, gait)
 //     -> input checks (safety.hpp)
-//     -> robot terms: FK, M, h, Jacobians, CoM (wbc::computeRobotTerms)
+//     -> robot terms: FK, M, h, Jacobians, CoM (computeAllTerms, one FK pass)
 //     -> MotionPlanner (planner/planner.hpp): body reference, gait,
 //        footholds, swing references, SRB contact forces
 //     -> WholeBodyController (wbc/): tasks, strict hierarchy, eq. 32
@@ -17,6 +17,10 @@
 //
 // Configuration: control/controller_config.hpp (what is derived from the
 // model, what may change between ticks, what needs reconfigure()).
+//
+// Extra WBC tasks (wbc/task_context.hpp): Controller<Model, MyTask<Model>>;
+// cfg.wbc.extra_tasks[0] = {priority, weight}; ctl.extraTask<0>() is the
+// task object.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -28,8 +32,7 @@
 #include "quadctl/control/diagnostics.hpp"
 #include "quadctl/control/joint_command.hpp"
 #include "quadctl/control/safety.hpp"
-#include "quadctl/dynamics/center_of_mass.hpp"
-#include "quadctl/dynamics/rnea.hpp"
+#include "quadctl/dynamics/all_terms.hpp"
 #include "quadctl/planner/planner.hpp"
 #include "quadctl/wbc/whole_body_controller.hpp"
 
@@ -53,7 +56,7 @@ struct ControllerCommand {
   bool enable_walk = true;      ///< false: stand (gait forced to Stand)
 };
 
-template <class ModelT>
+template <class ModelT, class... ExtraTasks>
 class Controller {
  public:
   static constexpr int kLegs = ModelT::kLegs;
@@ -62,7 +65,7 @@ class Controller {
   using State = ControllerState<ModelT>;
   using Command = ControllerCommand;
   using Output = JointCommand<nj>;
-  using Wbc = wbc::WholeBodyController<ModelT>;
+  using Wbc = wbc::WholeBodyController<ModelT, ExtraTasks...>;
   using Planner = planner::MotionPlanner<kLegs>;
   using JointVector = typename ModelT::JointVector;
 
@@ -112,6 +115,12 @@ class Controller {
   Planner& planner() { return planner_; }
   const Planner& planner() const { return planner_; }
   const Wbc& wholeBodyController() const { return wbc_; }
+  /// The i-th extra WBC task object (its parameters and state; its priority
+  /// and weight are config().wbc.extra_tasks[i]).
+  template <int I>
+  auto& extraTask() {
+    return wbc_.template extraTask<I>();
+  }
   const wbc::WbcReference<kLegs>& reference() const { return ref_; }
   const Data<ModelT>& data() const { return data_; }
   const ModelT& model() const { return model_; }
@@ -222,8 +231,8 @@ class Controller {
   ConfigIssue config_issue_;
 };
 
-template <class ModelT>
-auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept -> const Output& {
+template <class ModelT, class... ExtraTasks>
+auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& command) noexcept -> const Output& {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   Diagnostics<kLegs>& dg = diag_;
@@ -267,7 +276,7 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept 
   auto t2 = t1, t3 = t1, t4 = t1;
   if (fault == SafetyReason::None) {
     // ---- robot terms ---------------------------------------------------------------
-    wbc::computeRobotTerms(model_, data_, q_, v_);
+    computeAllTerms(model_, data_, q_, v_);  // one FK pass
     if (std::acos(std::clamp(data_.oMb.R(2, 2), -1.0, 1.0)) > cfg_.safety.max_tilt)
       fault = SafetyReason::BaseTiltExceeded;
     t2 = clock::now();
@@ -311,10 +320,9 @@ auto Controller<ModelT>::tick(const State& in, const Command& command) noexcept 
     dg.stance = ref_.stance;
     const typename Wbc::Solution& sol = wbc_.solve(data_, q_, v_, ref_);
     dg.wbc_ran = true;
-    dg.wbc = wbc_.report();
+    dg.wbc = wbc_.summary();
     if (!sol.success) fault = SafetyReason::WbcFailed;
-    for (int p = 0; p < dg.wbc.solver.num_levels && p < 1; ++p)
-      if (dg.wbc.solver.levels[p].status == wbc::LevelStatus::QpSlack) dg.constraints_relaxed = true;
+    dg.constraints_relaxed = dg.wbc.hard_relaxed;
     if (dg.constraints_relaxed && warning == SafetyReason::None) warning = SafetyReason::ConstraintsRelaxed;
     t4 = clock::now();
     dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);

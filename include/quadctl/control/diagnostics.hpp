@@ -1,8 +1,7 @@
 #pragma once
 // Diagnostics of one Controller tick, for logging by a simulator: safety
 // mode and reason, per-stage wall time (std::chrono::steady_clock, us), the
-// planner's status, the WBC's per-level status / iterations and per-task
-// residuals. A plain fixed-size struct (copyable, no heap).
+// planner's status, the WBC's solve summary. A plain fixed-size struct (copyable, no heap).
 #include <array>
 #include <cstdint>
 
@@ -14,7 +13,7 @@ namespace quadctl::control {
 
 enum class Stage : int {
   Input = 0,     ///< validation, command limits
-  RobotTerms,    ///< FK, M, h, Jacobians, CoM (wbc::computeRobotTerms)
+  RobotTerms,    ///< FK, M, h, Jacobians, CoM (computeAllTerms, one FK pass)
   Planner,       ///< MotionPlanner::update
   Wbc,           ///< task assembly + hierarchical / weighted solve + eq. 32
   JointCommand,  ///< eqs. 59-61 and safety
@@ -66,9 +65,11 @@ struct Diagnostics {
   planner::GaitType gait = planner::GaitType::Stand;
   std::array<bool, Legs> stance{};   ///< contact set the WBC used
 
-  // Whole-body controller (levels: status, iterations, ranks; tasks: residuals).
+  // Whole-body controller: the summary of its solve (status, levels, QPs);
+  // the per-level and per-task details are Controller::wholeBodyController().report(),
+  // computed on demand (not copied every tick).
   bool wbc_ran = false;
-  wbc::WbcReport<wbc::kTaskCount> wbc;
+  wbc::WbcSummary wbc;
   double max_torque_ratio = 0.0;     ///< max |tau_ff| / tau_max
 };
 

@@ -32,7 +32,7 @@ using StackDims = wbc::WbcDims<Model<Legs, JointsPerLeg>>;
 // inside WholeBodyController<Model<L, J>> (see WholeBodyController::Hierarchy).
 #define QUADCTL_WBC_SOLVER_ARGS_(L, J)                                                                  \
   ::quadctl::detail::StackDims<L, J>::kNZ, ::quadctl::detail::StackDims<L, J>::kTaskEqMax,                \
-      ::quadctl::detail::StackDims<L, J>::kTaskInMax, ::quadctl::wbc::kTaskCount,                         \
+      ::quadctl::detail::StackDims<L, J>::kTaskInMax, ::quadctl::detail::StackDims<L, J>::kNumTasks,       \
       ::quadctl::detail::StackDims<L, J>::kLevelEqMax, ::quadctl::detail::StackDims<L, J>::kInTotalMax
 
 #define QUADCTL_CONTROL_STACK_(EXTERN, L, J)                                                   \

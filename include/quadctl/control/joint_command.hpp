@@ -81,7 +81,7 @@ struct JointGainConfig {
 ///   J_l w_l = v_foot_ref - J_b,l [v_ref; omega_ref]
 /// with J_foot = [J_b,l  J_l] (world frame, v = [v_lin; omega] world). A
 /// damped least-squares solve (mu) keeps a straight leg finite. Needs
-/// data.J_foot (computeRobotTerms).
+/// data.J_foot (computeAllTerms).
 template <class ModelT, class DataT, class RefT>
 void referenceJointVelocity(const ModelT& model, const DataT& data, const RefT& ref, double mu,
                             typename ModelT::JointVector& w) {

@@ -14,8 +14,8 @@ const typename ModelT::TangentVector& forwardDynamics(
     const ModelT& model, Data<ModelT>& data, const typename ModelT::ConfigVector& q,
     const typename ModelT::TangentVector& v, const typename ModelT::TangentVector& tau,
     const std::array<Vec3, ModelT::kLegs>* foot_forces = nullptr) {
-  nonLinearEffects(model, data, q, v);
-  crba(model, data, q);
+  nonLinearEffects(model, data, q, v);  // forwardKinematics(q, v) + h
+  crbaFromKinematics(model, data);      // the same placements: one FK pass
   typename ModelT::TangentVector rhs = tau - data.h;
   if (foot_forces) {
     computeFootJacobians(model, data);

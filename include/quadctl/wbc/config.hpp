@@ -7,6 +7,7 @@
 //   cfg.task(TaskId::Posture).priority = 2;                   // move a task
 //   cfg.task(TaskId::SwingFootPosition).weight = 1.0;         // re-weight
 //   cfg.task(TaskId::ContactForceRegularisation).priority = -1; // disable
+//   cfg.extra_tasks[0] = {1, 1.0};  // the first extra task type (task_set.hpp)
 //
 // Table 3 in the strict hierarchy (measured, tests/wbc/test_wbc_physics.cpp):
 // priorities 0 and 1 leave nv + 3 nc - 6 - 3 nc = 12 free directions of z
@@ -39,7 +40,7 @@ enum class TaskId : int {
 };
 inline constexpr int kTaskCount = static_cast<int>(TaskId::Count);
 
-inline const char* toString(TaskId id) {
+constexpr const char* toString(TaskId id) {
   switch (id) {
     case TaskId::DynamicConsistency: return "dynamic-consistency";
     case TaskId::TorqueLimits: return "torque-limits";
@@ -62,8 +63,12 @@ enum class WbcMode : int {
 
 struct TaskSetting {
   int priority = 0;     ///< 0 highest; < 0 disables the task
-  double weight = 1.0;  ///< row scale within the priority
+  double weight = 1.0;  ///< row scale within the priority (> 0 and finite, else the task is off)
 };
+
+/// Most extra (user) task types a WholeBodyController may carry
+/// (task_set.hpp); their settings are WbcConfig::extra_tasks.
+inline constexpr int kMaxExtraTasks = 4;
 
 /// Gains of the motion tasks (acceleration units: 1/s^2, 1/s).
 struct WbcGains {
@@ -91,6 +96,9 @@ struct WbcConfig {
   /// Priority and weight per TaskId; default: Table 3's priorities with the
   /// planner's contact forces weighted up (robustTable3()).
   std::array<TaskSetting, kTaskCount> tasks = robustTable3();
+  /// Priority and weight of the i-th extra task type of a
+  /// WholeBodyController<ModelT, Extra...> (task_context.hpp); off until set.
+  std::array<TaskSetting, kMaxExtraTasks> extra_tasks = offTasks();
   WbcGains gains;
 
   // Limits.
@@ -129,6 +137,12 @@ struct WbcConfig {
     t[static_cast<int>(TaskId::ComPosition)].weight = 0.1;
     t[static_cast<int>(TaskId::BaseOrientation)].weight = 0.1;
     t[static_cast<int>(TaskId::ContactForceRegularisation)].weight = 3.0;
+    return t;
+  }
+
+  static std::array<TaskSetting, kMaxExtraTasks> offTasks() {
+    std::array<TaskSetting, kMaxExtraTasks> t{};
+    for (TaskSetting& s : t) s.priority = -1;
     return t;
   }
 

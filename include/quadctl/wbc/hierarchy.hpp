@@ -83,6 +83,10 @@ struct HierarchySettings {
   /// Decompose consecutive deferred levels together when their stacked rows
   /// have full row rank (exactly equivalent, see mergeEnd()).
   bool merge_levels = true;
+  /// Fill LevelReport::objective at the end of solve() (one residual per
+  /// task). The WBC turns it off in the tick and computes it only when its
+  /// report is asked for (levelObjectives()).
+  bool report_objectives = true;
   qp::Settings qp = hierarchyQpSettings();
 };
 
@@ -160,6 +164,18 @@ class HierarchicalSolver {
   bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0);
 
   const Report& report() const { return report_; }
+  /// LevelReport::objective of the last solve's levels at z into rep (the
+  /// tasks passed to that solve must still be alive and unchanged).
+  void levelObjectives(const Vector& z, Report& rep) const {
+    for (int p = 0; p < L_; ++p) {
+      double s = 0.0;
+      for (int i = begin_[p]; i < end_[p]; ++i) {
+        const double res = sorted_[i]->residual(z);
+        s += sorted_[i]->weight * sorted_[i]->weight * res * res;
+      }
+      rep.levels[p].objective = std::sqrt(s);
+    }
+  }
   /// Number of levels of the last solve and the basis of the free directions
   /// after level p (n x free_after), for tests and analysis (for a level
   /// inside a merged group, only the group's last level has its basis).
@@ -564,17 +580,6 @@ class HierarchicalSolver {
     return false;
   }
 
-  void finishReport(const TaskT* const*, const Vector& z) {
-    for (int p = 0; p < L_; ++p) {
-      double s = 0.0;
-      for (int i = begin_[p]; i < end_[p]; ++i) {
-        const double res = sorted_[i]->residual(z);
-        s += sorted_[i]->weight * sorted_[i]->weight * res * res;
-      }
-      report_.levels[p].objective = std::sqrt(s);
-    }
-  }
-
   struct WarmStart {
     bool valid = false;
     unsigned sig = 0;
@@ -675,7 +680,7 @@ bool HierarchicalSolver<NZ, EqMax, InMax, MaxTasks, LevelEqMax, InTotalMax>::sol
     ++p;
   }
   z = zbar_;
-  finishReport(tasks, z);
+  if (settings.report_objectives) levelObjectives(z, report_);
   report_.success = true;
   return true;
 }

@@ -36,7 +36,7 @@ struct Task {
 
   const char* name = "";
   int priority = 0;     ///< 0 is the highest; < 0 disables the task
-  double weight = 1.0;  ///< row scale within the priority (> 0)
+  double weight = 1.0;  ///< row scale within the priority (> 0, finite)
 
   BoundedMatrix<EqMax, NZ> A;
   BoundedVector<EqMax> b;
@@ -58,7 +58,11 @@ struct Task {
   int cols() const { return static_cast<int>(A.cols()); }
   int rowsEq() const { return static_cast<int>(b.size()); }
   int rowsIn() const { return static_cast<int>(lower.size()); }
-  bool enabled() const { return priority >= 0 && weight > 0.0 && (rowsEq() > 0 || rowsIn() > 0); }
+  // A non-finite weight (a bad live setting) turns the task off rather than
+  // poisoning the stacked rows with NaN.
+  bool enabled() const {
+    return priority >= 0 && weight > 0.0 && std::isfinite(weight) && (rowsEq() > 0 || rowsIn() > 0);
+  }
 
   /// |A z - b|_2 (unweighted); 0 without equality rows.
   template <class Vec>

@@ -1,7 +1,8 @@
 #pragma once
 // The paper's tasks (Sect. 3.2) as small functions filling a Task from the
-// robot state (a Data<ModelT> after the algorithms listed in
-// computeRobotTerms) and the references. All quantities are in the world
+// robot state (a Data<ModelT> after computeAllTerms, dynamics/all_terms.hpp)
+// and the references, and as task types (namespace builtin, at the end) for
+// the WBC's compile-time task list (task_set.hpp). All quantities are in the world
 // frame of model.hpp: v = [v_base, w_base (world), qd]; contact forces
 // lambda are the forces of the ground ON the robot at the foot points, in
 // world coordinates; z = [vdot; lambda_stance] (contact_set.hpp).
@@ -12,49 +13,12 @@
 #include <array>
 #include <cstddef>
 
-#include "quadctl/dynamics/center_of_mass.hpp"
-#include "quadctl/dynamics/crba.hpp"
-#include "quadctl/dynamics/jacobians.hpp"
-#include "quadctl/dynamics/rnea.hpp"
+#include "quadctl/model/data.hpp"
 #include "quadctl/wbc/contact_set.hpp"
 #include "quadctl/wbc/task.hpp"
+#include "quadctl/wbc/task_context.hpp"
 
 namespace quadctl::wbc {
-
-/// Sizes of the WBC of a model: variables, task rows, totals.
-template <class ModelT>
-struct WbcDims {
-  static constexpr int kLegs = ModelT::kLegs;
-  static constexpr int nv = ModelT::nv;
-  static constexpr int nj = ModelT::nj;
-  static constexpr int kNZ = nv + 3 * kLegs;  ///< max variables (all feet in stance)
-  static constexpr int kTaskEqMax = std::max({6, 3 * kLegs, nj});
-  static constexpr int kTaskInMax = std::max(nj, 5 * kLegs);
-  static constexpr int kNumTasks = 9;  ///< TaskId::Count
-  /// All equality rows of all tasks (the weighted mode's or a single level's bound).
-  static constexpr int kLevelEqMax = 6 + 3 * kLegs + 3 + 3 + 3 * kLegs + 3 * kLegs + nj;
-  /// All inequality rows: torque limits (two-sided, one per joint) + 5 per foot.
-  static constexpr int kInTotalMax = nj + 5 * kLegs;
-  using TaskT = Task<kNZ, kTaskEqMax, kTaskInMax>;
-};
-
-/// Fills what the tasks need, computing forward kinematics twice (placements
-/// in crba, placements + velocities in nonLinearEffects) and reusing them
-/// for every Jacobian: data.M, data.h, data.J_foot, data.foot_Jdotv,
-/// data.J_com, data.com, data.com_vel, data.com_Jdotv, data.foot_pos/vel, data.oMb.
-template <class ModelT>
-void computeRobotTerms(const ModelT& model, Data<ModelT>& data, const typename ModelT::ConfigVector& q,
-                       const typename ModelT::TangentVector& v) {
-  crba(model, data, q);                   // FK(q) + M
-  nonLinearEffects(model, data, q, v);    // FK(q, v) + h
-  computeFootJacobians(model, data);
-  computeFootJdotV(model, data, v);       // bias accelerations, reused below
-  comJacobian(model, data);               // mass, com, J_com
-  data.com_vel.noalias() = data.J_com * v;
-  Vec3 ma = model.base_inertia.m * pointJdotV(data, -1, model.base_inertia.c);
-  for (int i = 0; i < ModelT::nj; ++i) ma += model.body_inertia[i].m * pointJdotV(data, i, model.body_inertia[i].c);
-  data.com_Jdotv = ma / data.mass;
-}
 
 // ---- priority-0 constraints ------------------------------------------------------
 
@@ -191,6 +155,114 @@ void postureTask(const ContactSet<Legs>& cs, const typename ModelT::ConfigVector
   t.A.template block<nj, nj>(0, 6).setIdentity();
   t.b = kp * (q_nom - q.template tail<nj>()) - kd * v.template tail<nj>();
 }
+
+// ---- the paper's tasks as task types (task_context.hpp), in TaskId order --------
+
+namespace builtin {
+
+template <class ModelT>
+struct DynamicConsistency {
+  static constexpr TaskId kId = TaskId::DynamicConsistency;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 6, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    dynamicConsistencyTask(c.data, c.contacts, t);
+  }
+};
+
+template <class ModelT>
+struct TorqueLimits {
+  static constexpr TaskId kId = TaskId::TorqueLimits;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 0, kRowsIn = ModelT::nj;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    torqueLimitTask(c.data, c.contacts, typename ModelT::JointVector(c.config.torque_limit_scale * c.model.tau_max), t);
+  }
+};
+
+template <class ModelT>
+struct ContactForceLimits {
+  static constexpr TaskId kId = TaskId::ContactForceLimits;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 0, kRowsIn = 5 * ModelT::kLegs;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    contactForceLimitTask(ModelT::nv, c.contacts, c.config.mu, c.config.f_min, c.config.f_max, t);
+  }
+};
+
+template <class ModelT>
+struct ContactMotion {
+  static constexpr TaskId kId = TaskId::ContactMotion;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    contactMotionTask(c.data, c.contacts, t);
+  }
+};
+
+template <class ModelT>
+struct ComPosition {
+  static constexpr TaskId kId = TaskId::ComPosition;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 3, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    const WbcGains& g = c.config.gains;
+    comPositionTask(c.data, c.contacts, c.ref.com_pos, c.ref.com_vel, c.ref.com_acc, g.com_kp, g.com_kd, t);
+  }
+};
+
+template <class ModelT>
+struct BaseOrientation {
+  static constexpr TaskId kId = TaskId::BaseOrientation;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 3, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    const WbcGains& g = c.config.gains;
+    baseOrientationTask<ModelT>(c.data, c.contacts, c.v, c.ref.R, c.ref.omega, c.ref.omega_dot, g.ori_kp, g.ori_kd, t);
+  }
+};
+
+template <class ModelT>
+struct SwingFootPosition {
+  static constexpr TaskId kId = TaskId::SwingFootPosition;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    const WbcGains& g = c.config.gains;
+    swingFootTask(c.data, c.contacts, c.ref.foot_pos, c.ref.foot_vel, c.ref.foot_acc, g.swing_kp, g.swing_kd, t);
+  }
+};
+
+template <class ModelT>
+struct ContactForceRegularisation {
+  static constexpr TaskId kId = TaskId::ContactForceRegularisation;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    contactForceRegularisationTask(ModelT::nv, c.contacts, c.ref.force, t);
+  }
+};
+
+template <class ModelT>
+struct Posture {
+  static constexpr TaskId kId = TaskId::Posture;
+  static constexpr const char* kName = toString(kId);
+  static constexpr int kRowsEq = ModelT::nj, kRowsIn = 0;
+  template <class Rows>
+  void fill(const TaskContext<ModelT>& c, Rows& t) const {
+    postureTask<ModelT>(c.contacts, c.q, c.v, c.config.q_nominal, c.config.gains.posture_kp, c.config.gains.posture_kd, t);
+  }
+};
+
+}  // namespace builtin
 
 // ---- eq. 32 ------------------------------------------------------------------------
 

@@ -31,6 +31,7 @@ namespace quadctl::wbc {
 struct WeightedSettings {
   double level_ratio = 100.0;        ///< weight ratio between consecutive soft priorities
   double hard_slack_weight = 1e3;    ///< slack weight of the hard inequalities in the fallback
+  bool report_objectives = true;     ///< as HierarchySettings::report_objectives
   qp::Settings qp;
 };
 
@@ -57,6 +58,17 @@ class WeightedSolver {
   bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0);
 
   const Report& report() const { return report_; }
+  /// LevelReport::objective per priority at z into rep (the tasks of the
+  /// last solve must still be alive and unchanged).
+  void levelObjectives(const Vector& z, Report& rep) const {
+    for (int p = 0; p < rep.num_levels; ++p) rep.levels[p].objective = 0.0;
+    for (int i = 0; i < nt_; ++i) {
+      const TaskT& t = *sorted_[i];
+      const double r = t.residual(z);
+      LevelReport& l = rep.levels[level_of_[i]];
+      l.objective = std::sqrt(l.objective * l.objective + t.weight * t.weight * r * r);
+    }
+  }
 
  private:
   // Assembles and solves the QP. soften_hard: hard inequality rows get slacks.
@@ -226,12 +238,7 @@ bool WeightedSolver<NZ, EqMax, InMax, MaxTasks, LevelEqMax, InTotalMax>::solve(c
   report_.qp_solves = softened ? 2 : 1;
   if (!ok) return fail(last_status_);
   z = res_.x.head(n);
-  for (int i = 0; i < nt_; ++i) {
-    const TaskT& t = *sorted_[i];
-    const double r = t.residual(z);
-    LevelReport& rep = report_.levels[level_of_[i]];
-    rep.objective = std::sqrt(rep.objective * rep.objective + t.weight * t.weight * r * r);
-  }
+  if (settings.report_objectives) levelObjectives(z, report_);
   report_.success = true;
   return true;
 }

@@ -1,22 +1,36 @@
 #pragma once
-// WholeBodyController<ModelT>: tasks (Sect. 3.2) -> hierarchy (3.3) ->
-// accelerations, contact forces and joint torques (eq. 32).
+// WholeBodyController<ModelT, Extra...>: tasks (Sect. 3.2) -> hierarchy
+// (3.3) -> accelerations, contact forces and joint torques (eq. 32).
 //
 //   Data<Model> data;
-//   computeRobotTerms(model, data, q, v);      // tasks.hpp: M, h, Jacobians, CoM
+//   computeAllTerms(model, data, q, v);        // dynamics/all_terms.hpp: M, h, Jacobians, CoM
 //   WholeBodyController<Model> wbc(model);     // Table 3, hierarchical
 //   const auto& sol = wbc.solve(data, q, v, ref);
 //   if (sol.success) use(sol.tau, sol.vdot, sol.force);
 //
+// The task set is the paper's nine tasks (TaskId order) followed by the
+// extra task types Extra... (task_context.hpp; examples/joint_limit_task.cpp
+// adds one): WholeBodyController<Model, MyTask<Model>> with
+// config().extra_tasks[0] = {priority, weight}; the task object itself
+// (parameters, state) is extraTask<0>(). All storage is sized at compile
+// time from the task types (task_set.hpp); nothing allocates.
+//
 // The contact set is ref.stance: stance feet get force variables and the
 // contact-motion rows, swing feet the swing-foot rows (no force variables).
-// The active solver is chosen by config().mode. Nothing allocates.
+// The active solver is chosen by config().mode. The tick computes no task
+// residuals: report() does, when asked (a copy, for tests and logging);
+// summary() is the cheap per-tick part.
 #include <array>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
+#include "quadctl/dynamics/all_terms.hpp"
 #include "quadctl/wbc/config.hpp"
 #include "quadctl/wbc/hierarchy.hpp"
 #include "quadctl/wbc/reference.hpp"
+#include "quadctl/wbc/task_context.hpp"
+#include "quadctl/wbc/task_set.hpp"
 #include "quadctl/wbc/tasks.hpp"
 #include "quadctl/wbc/weighted.hpp"
 
@@ -24,6 +38,7 @@ namespace quadctl::wbc {
 
 /// Per-task outcome of a solve.
 struct TaskReport {
+  const char* name = "";
   bool active = false;         ///< enabled and had rows this tick
   int priority = -1;
   int rows_eq = 0, rows_in = 0;
@@ -31,36 +46,56 @@ struct TaskReport {
   double in_violation = 0.0;   ///< max row violation, unweighted
 };
 
-template <int MaxLevels>
+/// Everything about the last solve (WholeBodyController::report()).
+template <int NumTasks>
 struct WbcReport {
   WbcMode mode = WbcMode::Hierarchical;
   int num_variables = 0;
   int num_contacts = 0;
-  HierarchyReport<MaxLevels> solver;              ///< per-level status, iterations, ranks
-  std::array<TaskReport, kTaskCount> tasks{};     ///< indexed by TaskId
+  HierarchyReport<NumTasks> solver;            ///< per-level status, iterations, ranks, objectives
+  std::array<TaskReport, NumTasks> tasks{};    ///< TaskId order, then the extra tasks
   bool success = false;
 };
 
-template <class ModelT>
+/// The part of a solve's outcome a tick logs (Controller diagnostics): a
+/// few numbers, not the per-level and per-task arrays.
+struct WbcSummary {
+  WbcMode mode = WbcMode::Hierarchical;
+  bool success = false;
+  int num_variables = 0;
+  int num_contacts = 0;
+  int num_levels = 0;
+  int qp_solves = 0;
+  int qp_iterations = 0;
+  int backtracks = 0;
+  int failed_level = -1;
+  qp::Status failure_status = qp::Status::Optimal;
+  bool hard_relaxed = false;  ///< the highest level needed the slacks of eq. 48 (QpSlack)
+};
+
+template <class ModelT, class... Extra>
 class WholeBodyController {
  public:
-  using Dims = WbcDims<ModelT>;
+  using Dims = WbcDims<ModelT, Extra...>;
   static constexpr int kLegs = ModelT::kLegs;
   static constexpr int nv = ModelT::nv;
   static constexpr int nj = ModelT::nj;
   static constexpr int kNZ = Dims::kNZ;
+  static constexpr int kNumTasks = Dims::kNumTasks;
+  static constexpr int kNumExtra = Dims::kNumExtra;
   using TaskT = typename Dims::TaskT;
+  using TaskTypes = typename Dims::Tasks;
   using Config = WbcConfig<nj>;
   using ZVector = BoundedVector<kNZ>;
   using JointVector = typename ModelT::JointVector;
   using TangentVector = typename ModelT::TangentVector;
   using ConfigVector = typename ModelT::ConfigVector;
-  using Hierarchy = HierarchicalSolver<kNZ, Dims::kTaskEqMax, Dims::kTaskInMax, kTaskCount, Dims::kLevelEqMax,
+  using Hierarchy = HierarchicalSolver<kNZ, Dims::kTaskEqMax, Dims::kTaskInMax, kNumTasks, Dims::kLevelEqMax,
                                        Dims::kInTotalMax>;
   using Weighted =
-      WeightedSolver<kNZ, Dims::kTaskEqMax, Dims::kTaskInMax, kTaskCount, Dims::kLevelEqMax, Dims::kInTotalMax>;
+      WeightedSolver<kNZ, Dims::kTaskEqMax, Dims::kTaskInMax, kNumTasks, Dims::kLevelEqMax, Dims::kInTotalMax>;
   using Reference = WbcReference<kLegs>;
-  using Report = WbcReport<kTaskCount>;
+  using Report = WbcReport<kNumTasks>;
 
   struct Solution {
     bool success = false;
@@ -72,103 +107,124 @@ class WholeBodyController {
   };
 
   explicit WholeBodyController(const ModelT& model, const Config& cfg = Config()) : model_(model), cfg_(cfg) {
-    for (int i = 0; i < kTaskCount; ++i) tasks_[i].name = toString(static_cast<TaskId>(i));
+    names(std::make_index_sequence<kNumTasks>{});
   }
 
   Config& config() { return cfg_; }
   const Config& config() const { return cfg_; }
   const ModelT& model() const { return model_; }
 
-  /// One solve. `data` must hold computeRobotTerms(model, data, q, v).
+  /// One solve. `data` must hold computeAllTerms(model, data, q, v).
   const Solution& solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v,
                         const Reference& ref) noexcept;
 
   const Solution& solution() const { return sol_; }
-  const Report& report() const { return report_; }
+  /// The last solve in full, residuals included (computed here, not in the tick).
+  Report report() const;
+  const WbcSummary& summary() const { return summary_; }
   const TaskT& task(TaskId id) const { return tasks_[static_cast<int>(id)]; }
+  /// Rows of task i (TaskId order, then the extra tasks) of the last solve.
+  const TaskT& taskRows(int i) const { return tasks_[i]; }
   const Hierarchy& hierarchy() const { return hierarchy_; }
+  /// The i-th extra task object (its parameters and state).
+  template <int I>
+  auto& extraTask() {
+    static_assert(I >= 0 && I < kNumExtra, "no such extra task");
+    return std::get<kTaskCount + I>(types_);
+  }
+  template <int I>
+  const auto& extraTask() const {
+    static_assert(I >= 0 && I < kNumExtra, "no such extra task");
+    return std::get<kTaskCount + I>(types_);
+  }
 
  private:
-  void buildTasks(const Data<ModelT>& d, const ConfigVector& q, const TangentVector& v, const Reference& ref,
-                  const ContactSet<kLegs>& cs);
+  template <std::size_t... I>
+  void names(std::index_sequence<I...>) {
+    ((tasks_[I].name = std::tuple_element_t<I, TaskTypes>::kName), ...);
+  }
+  const TaskSetting& setting(int i) const {
+    return i < kTaskCount ? cfg_.tasks[i] : cfg_.extra_tasks[i - kTaskCount];
+  }
+  // One task's rows; false when its fill() broke the declared bounds.
+  template <std::size_t I>
+  bool fillTask(const TaskContext<ModelT>& c) {
+    using T = std::tuple_element_t<I, TaskTypes>;
+    TaskT& t = tasks_[I];
+    const TaskSetting& st = setting(static_cast<int>(I));
+    t.priority = st.priority;
+    t.weight = st.weight;
+    if (t.priority < 0) {
+      t.resize(c.n, 0, 0);
+      return true;
+    }
+    std::get<I>(types_).fill(c, t);
+    return t.cols() == c.n && t.rowsEq() <= T::kRowsEq && t.rowsIn() <= T::kRowsIn;
+  }
+  template <std::size_t... I>
+  bool buildTasks(const TaskContext<ModelT>& c, std::index_sequence<I...>) {
+    bool ok = true;
+    ((ok = fillTask<I>(c) && ok), ...);  // every task, in order, even after a bad one
+    return ok;
+  }
 
   ModelT model_;  // a copy: small, and the controller must not dangle
   Config cfg_;
-  std::array<TaskT, kTaskCount> tasks_;
+  TaskTypes types_;  // the task objects (the paper's are empty)
+  std::array<TaskT, kNumTasks> tasks_;
   Hierarchy hierarchy_;
   Weighted weighted_;
   Solution sol_;
-  Report report_;
+  WbcSummary summary_;
 };
 
-template <class ModelT>
-void WholeBodyController<ModelT>::buildTasks(const Data<ModelT>& d, const ConfigVector& q, const TangentVector& v,
-                                             const Reference& ref, const ContactSet<kLegs>& cs) {
-  const WbcGains& g = cfg_.gains;
-  const int n = cs.numVariables(nv);
-  for (int i = 0; i < kTaskCount; ++i) {
-    TaskT& t = tasks_[i];
-    t.priority = cfg_.tasks[i].priority;
-    t.weight = cfg_.tasks[i].weight;
-    if (t.priority < 0) {
-      t.resize(n, 0, 0);
-      continue;
-    }
-    switch (static_cast<TaskId>(i)) {
-      case TaskId::DynamicConsistency: dynamicConsistencyTask(d, cs, t); break;
-      case TaskId::TorqueLimits:
-        torqueLimitTask(d, cs, JointVector(cfg_.torque_limit_scale * model_.tau_max), t);
-        break;
-      case TaskId::ContactForceLimits: contactForceLimitTask(nv, cs, cfg_.mu, cfg_.f_min, cfg_.f_max, t); break;
-      case TaskId::ContactMotion: contactMotionTask(d, cs, t); break;
-      case TaskId::ComPosition:
-        comPositionTask(d, cs, ref.com_pos, ref.com_vel, ref.com_acc, g.com_kp, g.com_kd, t);
-        break;
-      case TaskId::BaseOrientation:
-        baseOrientationTask<ModelT>(d, cs, v, ref.R, ref.omega, ref.omega_dot, g.ori_kp, g.ori_kd, t);
-        break;
-      case TaskId::SwingFootPosition:
-        swingFootTask(d, cs, ref.foot_pos, ref.foot_vel, ref.foot_acc, g.swing_kp, g.swing_kd, t);
-        break;
-      case TaskId::ContactForceRegularisation: contactForceRegularisationTask(nv, cs, ref.force, t); break;
-      case TaskId::Posture:
-        postureTask<ModelT>(cs, q, v, cfg_.q_nominal, g.posture_kp, g.posture_kd, t);
-        break;
-      case TaskId::Count: break;
-    }
-  }
-}
-
-template <class ModelT>
-auto WholeBodyController<ModelT>::solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v,
-                                        const Reference& ref) noexcept -> const Solution& {
+template <class ModelT, class... Extra>
+auto WholeBodyController<ModelT, Extra...>::solve(const Data<ModelT>& data, const ConfigVector& q,
+                                                  const TangentVector& v, const Reference& ref) noexcept
+    -> const Solution& {
   Solution& s = sol_;
   s.success = false;
   s.contacts.set(ref.stance);
   const ContactSet<kLegs>& cs = s.contacts;
   const int n = cs.numVariables(nv);
-  report_.mode = cfg_.mode;
-  report_.num_variables = n;
-  report_.num_contacts = cs.count;
-  buildTasks(data, q, v, ref, cs);
+  summary_ = WbcSummary();
+  summary_.mode = cfg_.mode;
+  summary_.num_variables = n;
+  summary_.num_contacts = cs.count;
+  const TaskContext<ModelT> ctx{model_, data, q, v, ref, cs, cfg_, n};
+  bool ok = buildTasks(ctx, std::make_index_sequence<kNumTasks>{});
 
-  std::array<const TaskT*, kTaskCount> list{};
-  for (int i = 0; i < kTaskCount; ++i) list[i] = &tasks_[i];
-  bool ok = false;
-  if (cfg_.mode == WbcMode::Weighted) {
+  std::array<const TaskT*, kNumTasks> list{};
+  for (int i = 0; i < kNumTasks; ++i) list[i] = &tasks_[i];
+  const HierarchyReport<kNumTasks>* rep = nullptr;
+  if (!ok) {
+    summary_.failure_status = qp::Status::InvalidInput;  // a task wrote more rows than it declared
+    s.z.setZero(n);
+  } else if (cfg_.mode == WbcMode::Weighted) {
     weighted_.settings.level_ratio = cfg_.weighted_level_ratio;
     weighted_.settings.hard_slack_weight = cfg_.weighted_hard_slack_weight;
     weighted_.settings.qp = cfg_.qp;
-    ok = weighted_.solve(list.data(), kTaskCount, n, s.z, cs.mask());
-    report_.solver = weighted_.report();
+    weighted_.settings.report_objectives = false;
+    ok = weighted_.solve(list.data(), kNumTasks, n, s.z, cs.mask());
+    rep = &weighted_.report();
   } else {
     hierarchy_.settings.rank_tolerance = cfg_.rank_tolerance;
     hierarchy_.settings.feasibility_tolerance = cfg_.feasibility_tolerance;
     hierarchy_.settings.multiplier_tolerance = cfg_.multiplier_tolerance;
     hierarchy_.settings.defer_feasibility = cfg_.defer_feasibility;
     hierarchy_.settings.qp = cfg_.qp;
-    ok = hierarchy_.solve(list.data(), kTaskCount, n, s.z, cs.mask());
-    report_.solver = hierarchy_.report();
+    hierarchy_.settings.report_objectives = false;
+    ok = hierarchy_.solve(list.data(), kNumTasks, n, s.z, cs.mask());
+    rep = &hierarchy_.report();
+  }
+  if (rep) {
+    summary_.num_levels = rep->num_levels;
+    summary_.qp_solves = rep->qp_solves;
+    summary_.backtracks = rep->backtracks;
+    summary_.failed_level = rep->failed_level;
+    summary_.failure_status = rep->failure_status;
+    for (int p = 0; p < rep->num_levels; ++p) summary_.qp_iterations += rep->levels[p].qp_iterations;
+    summary_.hard_relaxed = rep->num_levels > 0 && rep->levels[0].status == LevelStatus::QpSlack;
   }
   ok = ok && s.z.allFinite();
   s.vdot = s.z.head(nv);
@@ -176,19 +232,39 @@ auto WholeBodyController<ModelT>::solve(const Data<ModelT>& data, const ConfigVe
     s.force[l] = cs.stance[l] ? Vec3(s.z.template segment<3>(cs.forceColumn(nv, l))) : Vec3::Zero();
   s.tau = jointTorques<ModelT>(data, cs, s.z);
   ok = ok && s.tau.allFinite();
-  for (int i = 0; i < kTaskCount; ++i) {
-    const TaskT& t = tasks_[i];
-    TaskReport& r = report_.tasks[i];
-    r.active = t.enabled();
-    r.priority = t.priority;
-    r.rows_eq = t.rowsEq();
-    r.rows_in = t.rowsIn();
-    r.eq_residual = r.active ? t.equalityResidual(s.z) : 0.0;
-    r.in_violation = r.active ? t.inequalityViolation(s.z) : 0.0;
-  }
   s.success = ok;
-  report_.success = ok;
+  summary_.success = ok;
   return s;
+}
+
+template <class ModelT, class... Extra>
+auto WholeBodyController<ModelT, Extra...>::report() const -> Report {
+  Report r;
+  r.mode = summary_.mode;
+  r.num_variables = summary_.num_variables;
+  r.num_contacts = summary_.num_contacts;
+  r.success = summary_.success;
+  const bool weighted = summary_.mode == WbcMode::Weighted;
+  r.solver = weighted ? weighted_.report() : hierarchy_.report();
+  if (r.solver.success) {
+    if (weighted)
+      weighted_.levelObjectives(sol_.z, r.solver);
+    else
+      hierarchy_.levelObjectives(sol_.z, r.solver);
+  }
+  for (int i = 0; i < kNumTasks; ++i) {
+    const TaskT& t = tasks_[i];
+    TaskReport& tr = r.tasks[i];
+    tr.name = t.name;
+    tr.active = t.enabled();
+    tr.priority = t.priority;
+    tr.rows_eq = t.rowsEq();
+    tr.rows_in = t.rowsIn();
+    const bool sized = t.cols() == static_cast<int>(sol_.z.size());
+    tr.eq_residual = tr.active && sized ? t.equalityResidual(sol_.z) : 0.0;
+    tr.in_violation = tr.active && sized ? t.inequalityViolation(sol_.z) : 0.0;
+  }
+  return r;
 }
 
 }  // namespace quadctl::wbc
