@@ -6,6 +6,8 @@
 //   BM_WbcTrot_Weighted    trot, weighted mode (one QP)
 //   BM_ControlTick_Trot    Controller::tick: planner + WBC + joint commands,
 //                          replaying a synthetic trot (the planner trotting)
+//   BM_ControlTick_Trot_Go2  the same on the Go2 (models/go2/go2.urdf, its
+//                          derived configuration, the trot at its standing height)
 //   BM_ControlTick_Stand   Controller::tick standing on four feet
 #include <benchmark/benchmark.h>
 
@@ -136,6 +138,30 @@ static void BM_ControlTick_Trot(benchmark::State& state) {
   state.counters["safe_mode_ticks"] = safe;
 }
 BENCHMARK(BM_ControlTick_Trot);
+
+static void BM_ControlTick_Trot_Go2(benchmark::State& state) {
+  static const A1 m = loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/go2/go2.urdf").model;
+  static control::Controller<A1> ctl(m);
+  quadctl_bench::SyntheticTrot<A1> trot;
+  trot.height = ctl.config().base_height;
+  trot.nominal = ctl.config().q_nominal.head<3>();
+  control::Controller<A1>::State st;
+  control::ControllerCommand cmd;
+  cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
+  cmd.gait = planner::GaitType::Trot;
+  long k = 0;
+  int safe = 0;
+  for (auto _ : state) {
+    trot.stateAt(m, (k % 5000) * 0.002, st.q, st.v, st.contact);  // 10 s loop
+    st.time = k * 0.002;
+    const auto& out = ctl.tick(st, cmd);
+    benchmark::DoNotOptimize(out.tau_ff.data());
+    safe += ctl.diagnostics().safe_mode;
+    ++k;
+  }
+  state.counters["safe_mode_ticks"] = safe;
+}
+BENCHMARK(BM_ControlTick_Trot_Go2);
 
 static void BM_ControlTick_Stand(benchmark::State& state) {
   const A1& m = a1();
