@@ -68,8 +68,10 @@ def shade_gaits(ax, L):
 
 
 def title(fig, metrics, extra=""):
-    fig.suptitle("%s  (%s%s)  %s" % (metrics["scenario"], "PASS" if metrics["pass"] else "FAIL",
-                                     ", FELL" if metrics["fell"] else "", extra), fontsize=10)
+    robot = metrics.get("robot", "a1").upper()
+    fig.suptitle("%s %s, %s plant  (%s%s)  %s" % (robot, metrics["scenario"], metrics.get("plant", "?"),
+                                                 "PASS" if metrics["pass"] else "FAIL",
+                                                 ", FELL" if metrics["fell"] else "", extra), fontsize=10)
 
 
 DPI = 90

@@ -37,3 +37,16 @@ endforeach()
 quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--no-plots;--log-every;10)
 # push on the realistic plant passed in development runs but failed in the
 # clean-clone CI run at the final defaults: not run here (docs/robustness.md).
+
+# The Go2 (issue 12: models/go2/go2.urdf, the same Controller defaults, the
+# plant scaled to its actuators, robots.hpp): the four scenarios at full
+# length on the ideal plant (about 40 s CPU in all); on the realistic plant
+# (rotor bodies: about 8x slower) standing stiffness (10 s CPU) and push
+# shortened to its first kick and the 3 s return window (30 s CPU). On the
+# realistic plant twist misses its target and turn falls, as on the A1's;
+# gaits and the full push pass but cost 190 and 60 s CPU (docs/simulation.md).
+foreach(sc twist turn gaits push)
+  quadctl_sim_test(sim_go2_${sc}_ideal pass --robot;go2;--scenario;${sc};--plant;ideal;--controller;quadctl;--no-plots;--log-every;5)
+endforeach()
+quadctl_sim_test(sim_go2_stiffness_realistic pass --robot;go2;--scenario;stiffness;--plant;realistic;--no-plots;--log-every;10)
+quadctl_sim_test(sim_go2_push_realistic_short pass --robot;go2;--scenario;push;--plant;realistic;--duration;4.6;--no-plots;--log-every;10)
