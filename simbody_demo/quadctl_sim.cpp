@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
   }
   adaptToRobot(opt.sim.plant, actuators);
   opt.sim.fall_geometry = robot.fall;
-  opt.fall_height_ratio = 0.5;  // of the controller's nominal standing height (0.15 m on the A1)
+  opt.fall_height_ratio = 0.5;  // of the controller's nominal standing height (A1 0.149 m, Go2 0.159 m)
   opt.robot = robot.name;
   // Per-parameter plant overrides apply on top of the preset, in order.
   for (const auto& [k, v] : plant_overrides) {
