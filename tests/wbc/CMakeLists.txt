@@ -8,3 +8,9 @@ if(Simbody_FOUND AND TARGET quadctl::urdf)
     LIBS quadctl::urdf SIMBODY)
   target_include_directories(test_wbc_simbody PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 endif()
+if(TARGET quadctl::urdf)
+  # A task type from outside the library (examples/joint_limit_task.hpp).
+  quadctl_add_test(test_wbc_extra_task test_extra_task.cpp
+    LIBS quadctl::urdf)
+  target_include_directories(test_wbc_extra_task PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+endif()

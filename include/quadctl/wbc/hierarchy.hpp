@@ -125,6 +125,7 @@ struct LevelReport {
   int qp_iterations = 0;                       ///< summed over this level's QPs
   int qp_solves = 0;
   double objective = 0.0;  ///< sqrt(sum w^2 (|A z - b|^2 + |s_in|^2)) at the final z
+  int frozen_widened = 0;  ///< times the frozen rows above had to be widened by the tolerance (solveLevelQp)
 };
 
 template <int MaxLevels>
@@ -396,8 +397,31 @@ class HierarchicalSolver {
     return true;
   }
 
-  // QP of level p: hard first, slacks (eq. 56/57) when needed.
+  // QP of level p. When every carried row is verified (frozen by an
+  // accepted level) and the QP still reports them infeasible, the set is
+  // empty only by round-off: rows frozen at their attained value (a used
+  // slack, or an active bound) are implicit equalities that the basis does
+  // not eliminate, and on the next level's basis they can miss each other
+  // by 1e-16. Those rows are then widened by the feasibility tolerance (the
+  // scale of the deferred-row check) and the level is tried once more; a
+  // solve that never meets this case is unchanged.
   Step solveLevelQp(int p, int own0, int k, int r) {
+    const bool verified_above = nver_ >= own0;
+    const Step st = solveLevelQpOnce(p, own0, k, r);
+    if (st != Step::Fail || !verified_above || report_.levels[p].qp_status != qp::Status::Infeasible || own0 == 0)
+      return st;
+    const double zi = std::max(1.0, zbar_.cwiseAbs().maxCoeff());
+    for (int i = 0; i < own0; ++i) {
+      const double tol = settings.feasibility_tolerance * std::max(1.0, G_.row(i).head(n_).template lpNorm<1>() * zi);
+      glo_[i] -= tol;
+      ghi_[i] += tol;
+    }
+    ++report_.levels[p].frozen_widened;
+    return solveLevelQpOnce(p, own0, k, r);
+  }
+
+  // QP of level p: hard first, slacks (eq. 56/57) when needed.
+  Step solveLevelQpOnce(int p, int own0, int k, int r) {
     LevelReport& rep = report_.levels[p];
     const bool tentative_above = nver_ < own0;
     // Carried + own rows on u: GZ u within [lo - G zbar, hi - G zbar].

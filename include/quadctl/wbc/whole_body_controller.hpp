@@ -176,6 +176,7 @@ class WholeBodyController {
   Weighted weighted_;
   Solution sol_;
   WbcSummary summary_;
+  bool solver_ran_ = false;  // false when a task's rows were refused before any solver ran
 };
 
 template <class ModelT, class... Extra>
@@ -197,6 +198,7 @@ auto WholeBodyController<ModelT, Extra...>::solve(const Data<ModelT>& data, cons
   std::array<const TaskT*, kNumTasks> list{};
   for (int i = 0; i < kNumTasks; ++i) list[i] = &tasks_[i];
   const HierarchyReport<kNumTasks>* rep = nullptr;
+  solver_ran_ = ok;
   if (!ok) {
     summary_.failure_status = qp::Status::InvalidInput;  // a task wrote more rows than it declared
     s.z.setZero(n);
@@ -245,8 +247,8 @@ auto WholeBodyController<ModelT, Extra...>::report() const -> Report {
   r.num_contacts = summary_.num_contacts;
   r.success = summary_.success;
   const bool weighted = summary_.mode == WbcMode::Weighted;
-  r.solver = weighted ? weighted_.report() : hierarchy_.report();
-  if (r.solver.success) {
+  if (solver_ran_) r.solver = weighted ? weighted_.report() : hierarchy_.report();
+  if (solver_ran_ && r.solver.success) {
     if (weighted)
       weighted_.levelObjectives(sol_.z, r.solver);
     else
