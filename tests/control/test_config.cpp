@@ -46,6 +46,7 @@ void standTicks(Ctl& ctl, int n) {
   for (int k = 0; k < n; ++k) {
     s.time = k * ctl.config().dt;
     const auto& out = ctl.tick(s, cmd);
+    INFO("tick " << k << ": reason " << ctl.diagnostics().reason_text);
     REQUIRE(out.allFinite());
     REQUIRE_FALSE(ctl.diagnostics().safe_mode);
     REQUIRE((ctl.diagnostics().reason == SafetyReason::None));
@@ -195,6 +196,14 @@ TEST_CASE("config: every field is validated at construction with a message namin
       {"wbc.torque_limit_scale", [](Cfg& c) { c.wbc.torque_limit_scale = 1.5; }},
       {"wbc.mode", [](Cfg& c) { c.wbc.mode = static_cast<wbc::WbcMode>(5); }},
       {"gains.*.kp/kd", [](Cfg& c) { c.gains.swing.kd[1] = -2.0; }},
+      {"disturbance.bandwidth", [](Cfg& c) { c.disturbance.bandwidth = -1.0; }},
+      {"disturbance.bandwidth", [](Cfg& c) { c.disturbance.bandwidth = 600.0; }},  // K dt > 1: unstable
+      {"disturbance.gain", [](Cfg& c) { c.disturbance.gain = 1.5; }},
+      {"disturbance.max_force/max_torque", [&](Cfg& c) { c.disturbance.max_torque[1] = nan; }},
+      {"friction_estimator.forgetting", [](Cfg& c) { c.friction_estimator.forgetting = 0.5; }},
+      {"friction_estimator.max_damping/max_coulomb", [](Cfg& c) { c.friction_estimator.max_coulomb = -1.0; }},
+      {"friction_estimator.*_std", [](Cfg& c) { c.friction_estimator.residual_std = 0.0; }},
+      {"friction_estimator.settle_ticks", [](Cfg& c) { c.friction_estimator.settle_ticks = -3; }},
       {"safety.recovery_ticks", [](Cfg& c) { c.safety.recovery_ticks = 0; }},
       {"safety.max_tilt", [](Cfg& c) { c.safety.max_tilt = 0.0; }},
       {"contact_source", [](Cfg& c) { c.contact_source = static_cast<ContactSource>(9); }},

@@ -99,7 +99,12 @@ TEST_CASE("hybrid joint command, eqs. 59-61") {
 
 TEST_CASE("controller: standing, normal ticks, forces carry the weight") {
   const A1& m = a1();
-  Ctl ctl(m);
+  // The state is frozen (no physics answers the forces), so the base-wrench
+  // disturbance observer is off: it would read the unanswered force request
+  // as a disturbance and integrate it (disturbance_observer.hpp).
+  auto cfg = makeControllerConfig(m);
+  cfg.disturbance.bandwidth = 0.0;
+  Ctl ctl(m, cfg);
   Ctl::State s = standingState(m);
   Ctl::Command cmd;
   for (int k = 0; k < 100; ++k) {
@@ -114,7 +119,10 @@ TEST_CASE("controller: standing, normal ticks, forces carry the weight") {
   const auto& sol = ctl.wholeBodyController().solution();
   double fz = 0.0;
   for (const auto& f : sol.force) fz += f.z();
-  CHECK(fz == doctest::Approx(m.totalMass() * 9.81).epsilon(0.25));
+  // 8 %: this state stands 1.3 mm above the derived base height (0.30 against
+  // 0.2987 m), so the planner asks for a downward acceleration (measured 5.4 %
+  // below m g); test_config.cpp checks the zero-error stance to 0.1 %.
+  CHECK(fz == doctest::Approx(m.totalMass() * 9.81).epsilon(0.08));
   const auto& dg = ctl.diagnostics();
   MESSAGE("standing: sum f_z " << fz << " N (m g " << m.totalMass() * 9.81 << "), stage us: input "
                                << dg.stage_us[0] << ", terms " << dg.stage_us[1] << ", planner " << dg.stage_us[2]

@@ -4,6 +4,7 @@
 // compensation of the hybrid joint command (joint_command.hpp).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "quadctl/control/controller.hpp"
@@ -126,4 +127,37 @@ TEST_CASE("hybrid joint command: friction feed-forward D v_des + Fc tanh(v_des /
   g.friction_compensation = 0.0;
   hybridJointCommand(m, q, v, vdot, tau, st, g, 0.002, cmd);
   for (int i = 1; i < 12; ++i) CHECK(cmd.tau_ff[i] == doctest::Approx(1.0));
+}
+
+TEST_CASE("reference joint velocity: stance feet still, swing feet at their reference, under a base twist") {
+  const A1& m = a1m();
+  Data<A1> d(m);
+  A1::ConfigVector q = nominalConfiguration(m, 0.3, nominalPosture<A1>());
+  q.segment<4>(3) = Eigen::Vector4d(0.1, -0.05, 0.2, 0.97).normalized();  // a tilted, yawed base
+  const A1::TangentVector v = A1::TangentVector::Zero();
+  computeAllTerms(m, d, q, v);
+  wbc::WbcReference<4> ref;
+  ref.com_vel = Eigen::Vector3d(0.3, -0.1, 0.05);
+  ref.omega = Eigen::Vector3d(0.2, -0.3, 0.5);
+  ref.stance = {true, false, true, true};
+  ref.foot_vel[1] = Eigen::Vector3d(0.5, 0.2, 0.4);
+  A1::JointVector w;
+  referenceJointVelocity(m, d, ref, 1e-9, w);
+  A1::TangentVector vr;
+  vr << ref.com_vel, ref.omega, w;
+  for (int l = 0; l < 4; ++l) {
+    const Eigen::Vector3d foot = d.J_foot[l] * vr;  // J_foot is linear in v: what these joint rates do
+    const Eigen::Vector3d want = ref.stance[l] ? Eigen::Vector3d::Zero() : ref.foot_vel[l];
+    CHECK((foot - want).norm() < 1e-6);
+  }
+  // The feed-forward uses w, not v_des: with v = vdot = 0 (v_des = 0) the damping term is D w.
+  A1 md = m;
+  md.damping.setConstant(1.5);
+  md.friction.setZero();
+  JointGainConfig<3> g;
+  JointCommand<12> cmd;
+  const A1::JointVector tau = A1::JointVector::Zero();
+  hybridJointCommand(md, q, v, v, tau, ref.stance, g, 0.002, cmd, &w);
+  for (int i = 0; i < 12; ++i) CHECK(cmd.tau_ff[i] == doctest::Approx(std::clamp(1.5 * w[i], -md.tau_max[i], md.tau_max[i])));
+  CHECK(cmd.v_des.isZero());
 }

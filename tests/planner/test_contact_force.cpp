@@ -216,3 +216,24 @@ TEST_CASE("contact forces: solver failure falls back to valid forces and says wh
   CHECK(r3.source == ForceSource::FallbackLastGood);
   for (const auto& f : r3.force) CHECK(insidePyramid(f, p));
 }
+
+TEST_CASE("contact forces: a known disturbance wrench is subtracted from what the feet provide") {
+  ContactForcePlanner<4> cf;
+  const double mg = cf.params().body.mass * 9.81;
+  MeasuredState<4> m = standing(Vec3(0.01, 0.005, kH));
+  m.R = Eigen::AngleAxisd(0.4, Vec3::UnitZ()).toRotationMatrix();  // yawed: the QP rows are in the heading frame
+  const BodyReferenceState ref = referenceAt(m);
+  Vec3 F0, T0, F1, T1;
+  const auto r0 = cf.compute(m, ref, kAll, kDt);
+  netWrench(m, r0, F0, T0);
+  m.disturbance << 4.0, -3.0, -20.0, 1.5, -2.0, 0.8;  // e.g. a payload pulling down, a joint-friction moment
+  const auto r1 = cf.compute(m, ref, kAll, kDt);
+  REQUIRE(r1.source == ForceSource::Qp);
+  CHECK_FALSE(r1.limits_active);
+  netWrench(m, r1, F1, T1);
+  // The feet provide the planned wrench minus d (to the regularisation's 0.1 % of m g).
+  CHECK((F1 - F0 + m.disturbance.head<3>()).norm() < 2e-3 * mg);
+  CHECK((T1 - T0 + m.disturbance.tail<3>()).norm() < 2e-3 * mg * 0.1);
+  m.disturbance[0] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(m.valid());
+}

@@ -31,12 +31,14 @@ foreach(sc twist turn gaits push)
 endforeach()
 # On the realistic plant (plant.hpp: joint damping 1.5, Coulomb 0.25, rotor
 # inertia 0.01, trunk -15 %, legs +5 %, link errors, torque-speed limit):
-# standing stiffness >= 30 N m/rad in roll and pitch. push, twist, turn and
-# gaits do not meet their targets on
-# this plant yet (docs/robustness.md); they are not run here.
+# standing stiffness >= 30 N m/rad in roll and pitch, and twist, turn and push
+# at full length (~36 + 73 + 68 s CPU: the rotor bodies make this plant ~8x
+# slower). gaits (160 s CPU) passes too but is left to the demo and
+# docs/robustness.md to keep CI short.
 quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--no-plots;--log-every;10)
-# push on the realistic plant passed in development runs but failed in the
-# clean-clone CI run at the final defaults: not run here (docs/robustness.md).
+foreach(sc twist turn push)
+  quadctl_sim_test(sim_${sc}_realistic pass --scenario;${sc};--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
+endforeach()
 
 # The Go2 (issue 12: models/go2/go2.urdf, the same Controller defaults, the
 # plant scaled to its actuators, robots.hpp): the four scenarios at full

@@ -30,9 +30,12 @@
 
 #include "quadctl/control/controller_config.hpp"
 #include "quadctl/control/diagnostics.hpp"
+#include "quadctl/control/disturbance_observer.hpp"
 #include "quadctl/control/joint_command.hpp"
 #include "quadctl/control/safety.hpp"
 #include "quadctl/dynamics/all_terms.hpp"
+#include "quadctl/dynamics/centroidal_momentum.hpp"
+#include "quadctl/estimation/joint_friction_estimator.hpp"
 #include "quadctl/planner/planner.hpp"
 #include "quadctl/wbc/whole_body_controller.hpp"
 
@@ -123,6 +126,8 @@ class Controller {
   }
   const wbc::WbcReference<kLegs>& reference() const { return ref_; }
   const Data<ModelT>& data() const { return data_; }
+  /// Joint damping and Coulomb friction identified so far (joint_friction_estimator.hpp).
+  const estimation::JointFrictionEstimator<ModelT>& frictionEstimator() const { return friction_; }
   const ModelT& model() const { return model_; }
 
  private:
@@ -191,6 +196,28 @@ class Controller {
     }
   }
 
+  // Joint friction identification from the swing legs: the last command's
+  // motor law, averaged over the last tick, against the rigid-body torque.
+  void identifyFriction(const State& in) {
+    const auto& fc = cfg_.friction_estimator;
+    if (!friction_.started()) friction_.reset(fc, model_.damping, model_.friction);
+    if (!sent_ || !fc.enabled) return;
+    JointVector tau_app;
+    const JointVector q0 = last_q_.template tail<nj>();
+    const JointVector v0 = last_v_.template tail<nj>();
+    const JointVector q1 = q_.template tail<nj>();
+    const JointVector v1 = v_.template tail<nj>();
+    for (int i = 0; i < nj; ++i) {
+      const double lim = model_.tau_max[i];
+      const double a = out_.kp[i] * (out_.q_des[i] - q0[i]) + out_.kd[i] * (out_.v_des[i] - v0[i]) + out_.tau_ff[i];
+      const double b = out_.kp[i] * (out_.q_des[i] - q1[i]) + out_.kd[i] * (out_.v_des[i] - v1[i]) + out_.tau_ff[i];
+      tau_app[i] = 0.5 * (std::clamp(a, -lim, lim) + std::clamp(b, -lim, lim));
+    }
+    std::array<bool, kLegs> sampling{};
+    for (int l = 0; l < kLegs; ++l) sampling[l] = !ref_.stance[l] && !in.contact[l] && !last_contact_[l];
+    friction_.update(fc, data_.M, data_.h, v_, tau_app, sampling, planner_.params().dt);
+  }
+
   // Damping: Kp = 0, Kd > 0; q_des the measured joints (valid state) or the
   // last commanded ones; tau_ff leg gravity compensation (valid state) or 0.
   void damping(bool state_ok) {
@@ -221,6 +248,13 @@ class Controller {
   typename ModelT::ConfigVector q_ = ModelT::ConfigVector::Zero();
   typename ModelT::TangentVector v_ = ModelT::TangentVector::Zero();
   JointVector w_ref_ = JointVector::Zero();  // reference joint velocity of the friction feed-forward
+  DisturbanceObserver observer_;
+  estimation::JointFrictionEstimator<ModelT> friction_;
+  typename ModelT::ConfigVector last_q_ = ModelT::ConfigVector::Zero();  // state of the last tick
+  typename ModelT::TangentVector last_v_ = ModelT::TangentVector::Zero();
+  std::array<bool, kLegs> last_contact_{};
+  bool sent_ = false;  // out_ went to the motors last tick
+  Eigen::Matrix<double, 6, 1> observer_u_ = Eigen::Matrix<double, 6, 1>::Zero();  // wrench of the last forces
   Output out_, candidate_, last_valid_;
   bool have_last_valid_ = false;
   bool reset_planner_ = true;
@@ -279,8 +313,11 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
     computeAllTerms(model_, data_, q_, v_);  // one FK pass
     if (std::acos(std::clamp(data_.oMb.R(2, 2), -1.0, 1.0)) > cfg_.safety.max_tilt)
       fault = SafetyReason::BaseTiltExceeded;
+    identifyFriction(in);
     t2 = clock::now();
     dg.stage_us[static_cast<int>(Stage::RobotTerms)] = us(t1, t2);
+  } else {
+    friction_.interrupt();
   }
   if (fault == SafetyReason::None) {
     // ---- planner ---------------------------------------------------------------------
@@ -289,6 +326,12 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
     measured_.R = data_.oMb.R;
     measured_.omega = v_.template segment<3>(3);
     measured_.foot_pos = data_.foot_pos;
+    // Base-wrench disturbance observer: the centroidal momentum now against
+    // the wrench the last tick's WBC forces should have produced.
+    if (reset_planner_) observer_.stop();
+    measured_.disturbance = cfg_.disturbance.gain * observer_.update(cfg_.disturbance, centroidalMomentum(model_, data_),
+                                                                     observer_u_, planner_.params().dt);
+    dg.disturbance = measured_.disturbance;
     if (reset_planner_) {
       planner_.reset(measured_);
       reset_planner_ = false;
@@ -328,9 +371,16 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
     dg.stage_us[static_cast<int>(Stage::Wbc)] = us(t3, t4);
 
     if (fault == SafetyReason::None) {
+      observer_u_.template head<3>() = data_.mass * model_.gravity;  // dh/dt of the commanded forces
+      observer_u_.template tail<3>().setZero();
+      for (int l = 0; l < kLegs; ++l) {
+        observer_u_.template head<3>() += sol.force[l];
+        observer_u_.template tail<3>() += (data_.foot_pos[l] - data_.com).cross(sol.force[l]);
+      }
       referenceJointVelocity(model_, data_, ref_, 1e-4, w_ref_);
+      const bool est = cfg_.friction_estimator.enabled;
       hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, planner_.params().dt, candidate_,
-                         &w_ref_);
+                         &w_ref_, est ? &friction_.damping() : nullptr, est ? &friction_.coulomb() : nullptr);
       if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
     }
   }
@@ -352,6 +402,7 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
     if (resumed) reset_planner_ = true;  // re-anchor after a damping episode
     dg.reason = warning;
   } else {
+    observer_.stop();  // its model of the applied wrench is void: restart on the next good tick
     const SafetyMode m = safety_.onFault(have_last_valid_);
     if (m == SafetyMode::HoldLast)
       out_ = last_valid_;
@@ -360,6 +411,12 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
     dg.reason = fault;
     if (m == SafetyMode::Damping) reset_planner_ = true;
   }
+  last_q_ = q_;
+  last_v_ = v_;
+  last_contact_ = in.contact;
+  sent_ = out_.allFinite();
+  dg.joint_damping_estimate = friction_.damping().mean();
+  dg.joint_coulomb_estimate = friction_.coulomb().mean();
   dg.mode = safety_.mode();
   dg.safe_mode = dg.mode != SafetyMode::Normal;
   dg.fault_ticks = safety_.faultTicks();

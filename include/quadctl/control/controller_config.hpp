@@ -84,10 +84,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "quadctl/control/disturbance_observer.hpp"
 #include "quadctl/control/joint_command.hpp"
 #include "quadctl/control/safety.hpp"
 #include "quadctl/dynamics/center_of_mass.hpp"
 #include "quadctl/dynamics/kinematics.hpp"
+#include "quadctl/estimation/joint_friction_estimator.hpp"
 #include "quadctl/planner/planner.hpp"
 #include "quadctl/wbc/config.hpp"
 
@@ -164,6 +166,9 @@ struct ControllerConfig {
   planner::PlannerParams<kLegs> planner;
   wbc::WbcConfig<ModelT::nj> wbc;
   JointGainConfig<ModelT::kJointsPerLeg> gains;
+  DisturbanceObserverConfig disturbance;  ///< base-wrench observer (disturbance_observer.hpp)
+  /// Online joint damping / Coulomb identification feeding the friction feed-forward.
+  estimation::JointFrictionEstimatorConfig friction_estimator;
   SafetyConfig safety;
 
   /// Bookkeeping of configureFromModel (what it derived last); not a setting.
@@ -391,6 +396,23 @@ ConfigIssue validateLiveConfig(const ControllerConfig<ModelT>& c) {
     return fail("gains.friction_compensation", "finite and >= 0", c.gains.friction_compensation);
   if (!(std::isfinite(c.gains.coulomb_velocity) && c.gains.coulomb_velocity > 0.0))
     return fail("gains.coulomb_velocity", "finite and > 0", c.gains.coulomb_velocity);
+  const auto& ob = c.disturbance;
+  if (!nonneg(ob.bandwidth)) return fail("disturbance.bandwidth", "finite and >= 0 rad/s", ob.bandwidth);
+  if (!(ob.bandwidth * c.dt < 1.0))
+    return fail("disturbance.bandwidth", "below 1 / dt (the discrete observer is stable)", ob.bandwidth);
+  if (!(std::isfinite(ob.gain) && ob.gain >= 0.0 && ob.gain <= 1.0))
+    return fail("disturbance.gain", "in [0, 1]", ob.gain);
+  if (!nonnegAll(ob.max_force, bad) || !nonnegAll(ob.max_torque, bad))
+    return fail("disturbance.max_force/max_torque", "finite and >= 0", bad);
+  const auto& fe = c.friction_estimator;
+  if (!(fe.forgetting > 0.9 && fe.forgetting <= 1.0)) return fail("friction_estimator.forgetting", "in (0.9, 1]", fe.forgetting);
+  if (!nonneg(fe.min_speed)) return fail("friction_estimator.min_speed", "finite and >= 0", fe.min_speed);
+  if (!pos(fe.coulomb_velocity)) return fail("friction_estimator.coulomb_velocity", "finite and > 0", fe.coulomb_velocity);
+  if (!nonneg(fe.max_damping) || !nonneg(fe.max_coulomb))
+    return fail("friction_estimator.max_damping/max_coulomb", "finite and >= 0", std::min(fe.max_damping, fe.max_coulomb));
+  if (!pos(fe.prior_std_damping) || !pos(fe.prior_std_coulomb) || !pos(fe.residual_std))
+    return fail("friction_estimator.*_std", "finite and > 0", fe.residual_std);
+  if (fe.settle_ticks < 0) return fail("friction_estimator.settle_ticks", ">= 0", fe.settle_ticks);
   const auto& s = c.safety;
   if (s.hold_ticks < 0) return fail("safety.hold_ticks", ">= 0", s.hold_ticks);
   if (s.recovery_ticks < 1) return fail("safety.recovery_ticks", ">= 1", s.recovery_ticks);

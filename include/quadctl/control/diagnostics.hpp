@@ -54,6 +54,11 @@ struct Diagnostics {
   DivergenceLevel divergence = DivergenceLevel::None;  ///< divergence_monitor.hpp
   double orientation_error = 0.0;             ///< rad, |Log(R_ref^T R)| (planner reference)
   double com_error = 0.0;                     ///< m, |c_ref - c|
+  /// Base-wrench disturbance estimate [force N; moment N m about the CoM],
+  /// world (disturbance_observer.hpp); zero when the observer is off.
+  Eigen::Matrix<double, 6, 1> disturbance = Eigen::Matrix<double, 6, 1>::Zero();
+  double joint_damping_estimate = 0.0;  ///< N m s/rad, mean over the joints (joint_friction_estimator.hpp)
+  double joint_coulomb_estimate = 0.0;  ///< N m, mean over the joints
   std::array<bool, Legs> missing_contact{};   ///< planned stance foot without measured contact for too long
 
   // Timing, microseconds, indexed by Stage.

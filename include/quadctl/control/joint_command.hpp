@@ -102,13 +102,17 @@ void referenceJointVelocity(const ModelT& model, const DataT& data, const RefT& 
 /// Eqs. 59-61: fills cmd from the measured (q, v), the WBC's vdot and tau,
 /// the stance flags and dt. ModelT supplies sizes and joint limits. w_ref is
 /// the reference joint velocity of the friction feed-forward
-/// (referenceJointVelocity); nullptr uses v_des.
+/// (referenceJointVelocity); nullptr uses v_des. damping, coulomb: the
+/// joint friction to compensate (e.g. estimation/joint_friction_estimator.hpp);
+/// nullptr uses the model's <dynamics>.
 template <class ModelT>
 void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector& q,
                         const typename ModelT::TangentVector& v, const typename ModelT::TangentVector& vdot,
                         const typename ModelT::JointVector& tau, const std::array<bool, ModelT::kLegs>& stance,
                         const JointGainConfig<ModelT::kJointsPerLeg>& gains, double dt, JointCommand<ModelT::nj>& cmd,
-                        const typename ModelT::JointVector* w_ref = nullptr) {
+                        const typename ModelT::JointVector* w_ref = nullptr,
+                        const typename ModelT::JointVector* damping = nullptr,
+                        const typename ModelT::JointVector* coulomb = nullptr) {
   constexpr int nj = ModelT::nj, J = ModelT::kJointsPerLeg;
   const auto qj = q.template tail<nj>();
   const auto vj = v.template tail<nj>();
@@ -119,7 +123,9 @@ void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector
     cmd.v_des[i] = std::clamp(vd, -model.v_max[i], model.v_max[i]);
     cmd.q_des[i] = std::clamp(qd, model.q_min[i], model.q_max[i]);
     const double w = w_ref ? (*w_ref)[i] : cmd.v_des[i];
-    const double friction = model.damping[i] * w + model.friction[i] * std::tanh(w / gains.coulomb_velocity);
+    const double D = damping ? (*damping)[i] : model.damping[i];
+    const double Fc = coulomb ? (*coulomb)[i] : model.friction[i];
+    const double friction = D * w + Fc * std::tanh(w / gains.coulomb_velocity);
     cmd.tau_ff[i] = std::clamp(tau[i] + gains.friction_compensation * friction, -model.tau_max[i], model.tau_max[i]);
   }
   for (int l = 0; l < ModelT::kLegs; ++l) {

@@ -195,8 +195,10 @@ class ContactForcePlanner {
     const double im = 1.0 / p_.body.mass;
     // Target b = a_des - gbar (+ gyroscopic term, see the header).
     Vec6 b;
-    b.head<3>() = Rh.transpose() * (a_des.head<3>() - p_.gravity);
-    b.tail<3>() = Rh.transpose() * (a_des.tail<3>() + IwInv * m.omega.cross(Iw * m.omega));
+    // A known disturbance d (MeasuredState::disturbance) does part of the work:
+    // the feet provide M a_des - m g - d.
+    b.head<3>() = Rh.transpose() * (a_des.head<3>() - p_.gravity - im * m.disturbance.template head<3>());
+    b.tail<3>() = Rh.transpose() * (a_des.tail<3>() + IwInv * (m.omega.cross(Iw * m.omega) - m.disturbance.template tail<3>()));
     Eigen::Matrix<double, 6, kN> A = Eigen::Matrix<double, 6, kN>::Zero();
     const Mat3 ang = Rh.transpose() * IwInv;
     const Mat3 lin = im * Rh.transpose();

@@ -16,10 +16,15 @@ struct MeasuredState {
   Mat3 R = Mat3::Identity();      ///< base orientation, base -> world
   Vec3 omega = Vec3::Zero();      ///< base angular velocity (world frame)
   std::array<Vec3, Legs> foot_pos{};  ///< measured foot points (stance: moment arms; lift-off: swing start)
+  /// Estimated wrench on the body that the planned forces do not explain,
+  /// [force; moment about the CoM], world (control/disturbance_observer.hpp);
+  /// the force QP asks the feet for the planned wrench minus this. Zero: none.
+  Eigen::Matrix<double, 6, 1> disturbance = Eigen::Matrix<double, 6, 1>::Zero();
 
   /// Every field finite.
   bool valid() const {
     if (!com_pos.allFinite() || !com_vel.allFinite() || !R.allFinite() || !omega.allFinite()) return false;
+    if (!disturbance.allFinite()) return false;
     for (const auto& f : foot_pos)
       if (!f.allFinite()) return false;
     return true;

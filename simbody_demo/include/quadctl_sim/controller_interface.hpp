@@ -5,6 +5,7 @@
 // Implemented by StandController (stand_controller.hpp, the fallback) and by
 // the adapter of quadctl's Controller (quadctl_controller.hpp).
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,9 @@ struct ControllerOutput {
   bool qp_failed = false;
   bool safe_mode = false;
   int safety_reason = 0;        ///< controller-specific code (quadctl: SafetyReason)
+  /// Controller's own estimates (NaN when it has none): mean identified joint
+  /// damping N m s/rad and Coulomb N m, base-wrench disturbance |force| N and |moment| N m.
+  std::array<double, 4> estimates{NAN, NAN, NAN, NAN};
 };
 
 template <class ModelT>

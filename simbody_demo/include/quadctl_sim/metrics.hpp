@@ -38,6 +38,7 @@ struct TickSample {
   bool qp_failed = false, safe_mode = false, command_finite = true;
   double ctrl_time = 0;
   std::array<double, kMaxStages> stage_time{};
+  std::array<double, 4> estimates{NAN, NAN, NAN, NAN};  ///< ControllerOutput::estimates
 };
 
 template <int L>
@@ -51,6 +52,7 @@ class ScenarioMetrics {
   void add(const TickSample<L>& s) {
     if (!s.command_finite) ++bad_cmd_;
     if (s.ts < -1e-9) return;
+    estimates_ = s.estimates;
     if (!have_start_) {
       p_start_ = s.base_pos;
       foot_start_ = s.foot_pos;
@@ -133,6 +135,10 @@ class ScenarioMetrics {
     M["saturated_tick_fraction"] = sat_ / nw;
     M["qp_failures"] = static_cast<double>(qp_fail_);
     M["safe_mode_ticks"] = static_cast<double>(safe_);
+    M["final_joint_damping_estimate"] = estimates_[0];
+    M["final_joint_coulomb_estimate"] = estimates_[1];
+    M["final_disturbance_force_N"] = estimates_[2];
+    M["final_disturbance_moment_Nm"] = estimates_[3];
     M["non_finite_commands"] = static_cast<double>(bad_cmd_);
     M["max_force_sum_error"] = fz_n_ ? fz_max_ : NAN;
     M["mean_force_sum_error"] = fz_n_ ? fz_sum_ / fz_n_ : NAN;
@@ -184,6 +190,7 @@ class ScenarioMetrics {
   double fwd_sq_ = 0, lat_sq_ = 0, yaw_sq_ = 0;
   double h_ = 0, h_all_ = 0, tr_ = 0;
   long sat_ = 0, qp_fail_ = 0, safe_ = 0, bad_cmd_ = 0;
+  std::array<double, 4> estimates_{NAN, NAN, NAN, NAN};
   std::set<int> gaits_;
   double fz_max_ = 0, fz_sum_ = 0;
   long fz_n_ = 0;

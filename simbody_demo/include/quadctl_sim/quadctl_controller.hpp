@@ -56,6 +56,8 @@ class QuadctlController : public ControllerBase<ModelT> {
   ///   task.<task-name>.priority task.<task-name>.weight   (names: wbc::toString(TaskId))
   ///   stance_kp stance_kd swing_kp swing_kd damping_kd    (joint gains, every joint)
   ///   friction_comp coulomb_velocity                       (joint friction feed-forward)
+  ///   dob.bandwidth dob.gain dob.max_force dob.max_torque  (base-wrench disturbance observer)
+  ///   fe.enabled fe.forgetting fe.min_speed fe.settle_ticks (joint friction identification)
   ///   planner.kp.<i> planner.kd.<i>                        (SRB PD, i = 0..5: x y z roll pitch yaw)
   /// Returns false (with a message in err) for an unknown key or a bad value.
   static bool applySetting(Config& cfg, const std::string& kv, std::string& err) {
@@ -97,6 +99,14 @@ class QuadctlController : public ControllerBase<ModelT> {
     if (k == "swing_kd") return cfg.gains.swing.kd.setConstant(x[0]), true;
     if (k == "damping_kd") return cfg.gains.damping.kd.setConstant(x[0]), true;
     if (k == "friction_comp") return cfg.gains.friction_compensation = x[0], true;
+    if (k == "fe.enabled") return cfg.friction_estimator.enabled = x[0] != 0.0, true;
+    if (k == "fe.forgetting") return cfg.friction_estimator.forgetting = x[0], true;
+    if (k == "fe.min_speed") return cfg.friction_estimator.min_speed = x[0], true;
+    if (k == "fe.settle_ticks") return cfg.friction_estimator.settle_ticks = static_cast<int>(x[0]), true;
+    if (k == "dob.bandwidth") return cfg.disturbance.bandwidth = x[0], true;
+    if (k == "dob.gain") return cfg.disturbance.gain = x[0], true;
+    if (k == "dob.max_force") return cfg.disturbance.max_force.setConstant(x[0]), true;
+    if (k == "dob.max_torque") return cfg.disturbance.max_torque.setConstant(x[0]), true;
     if (k == "coulomb_velocity") return cfg.gains.coulomb_velocity = x[0], true;
     for (int i = 0; i < 6; ++i) {
       if (k == "planner.kp." + std::to_string(i)) return cfg.planner.force.gains.kp[i] = x[0], true;
@@ -174,6 +184,8 @@ class QuadctlController : public ControllerBase<ModelT> {
     o.cmd.kd = jc.kd;
     const auto& dg = ctl_.diagnostics();
     const auto& po = ctl_.planner().output();
+    o.estimates = {dg.joint_damping_estimate, dg.joint_coulomb_estimate, dg.disturbance.template head<3>().norm(),
+                   dg.disturbance.template tail<3>().norm()};
     o.has_reference = dg.planner_ran;
     if (dg.planner_ran) {
       o.com_ref = po.com_pos;

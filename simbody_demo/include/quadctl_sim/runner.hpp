@@ -212,6 +212,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
     const ControllerOutput<ModelT>& out = ctrl.tick(in, vc);
     const double tctrl = std::chrono::duration<double>(std::chrono::steady_clock::now() - tc0).count();
     TickSample<L> s;
+    s.estimates = out.estimates;
     s.command_finite = out.cmd.allFinite();
     if (s.command_finite) {
       last_cmd = out.cmd;

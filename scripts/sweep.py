@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Envelope sweep of the A1 in simulation (issue 9): the plant's unmodelled
+joint damping, Coulomb friction, rotor inertia, trunk mass, payload, ground
+friction and command latency, against the default controller.
+
+  scripts/sweep.py --sim build/rel/simbody_demo/quadctl_sim \
+      [--design pairs|random|corner] [--levels 3] [--samples 50] [--seed 1] \
+      [--scenarios turn,gaits,push] [--duration S] [-j 2] [--out build/sweep] \
+      [-- extra quadctl_sim args]
+
+Designs
+  pairs   every pair of axes on a LEVELS x LEVELS grid over the envelope, the
+          other axes at the realistic preset's values: gives the survival
+          plot over each pair of axes (OUT/pairs.png)
+  random  SAMPLES points uniform over the whole envelope (seeded)
+  corner  the two extreme corners (everything low, everything high): the
+          short CI check
+Each grid point runs every scenario in its own process; a point passes when
+every scenario's gates pass (targets met, no fall, no QP failure, no
+safe-mode tick). The pass fraction, a table of failures and OUT/sweep.json
+are written. A full pairs sweep is hours of CPU on the realistic plant (its
+rotor bodies make it ~8x slower than ideal): run it off CI.
+"""
+import argparse
+import concurrent.futures as cf
+import itertools
+import json
+import os
+import random
+import subprocess
+import sys
+
+# name: (quadctl_sim option, low, high, realistic preset value)
+AXES = {
+    "damping": ("--damping", 0.0, 2.5, 1.5),            # N m s/rad
+    "coulomb": ("--coulomb", 0.0, 0.35, 0.25),          # N m
+    "rotor_inertia": ("--rotor-inertia", 0.0, 0.015, 0.01),  # kg m^2 (reflected)
+    "trunk_mass_scale": ("--trunk-mass-scale", 0.75, 1.20, 0.85),
+    "payload": ("--payload", 0.0, 3.0, 0.0),             # kg, 3 cm off centre at the high end
+    "mu": ("--mu", 0.5, 1.0, 1.0),                        # ground friction
+    "latency": ("--latency", 0, 2, 0),                    # ticks
+}
+
+
+def args_for(point):
+    out = []
+    for k, v in point.items():
+        opt = AXES[k][0]
+        out += [opt, str(int(round(v))) if k == "latency" else f"{v:.6g}"]
+        if k == "payload" and v > 0:
+            off = 0.03 * v / AXES["payload"][2]
+            out += ["--payload-x", f"{off:.4f}", "--payload-y", f"{off:.4f}"]
+    return out
+
+
+def levels(lo, hi, n):
+    return [lo + (hi - lo) * i / (n - 1) for i in range(n)] if n > 1 else [lo]
+
+
+def design(a):
+    nominal = {k: v[3] for k, v in AXES.items()}
+    pts = []
+    if a.design == "corner":
+        pts = [{k: v[1] for k, v in AXES.items()}, {k: v[2] for k, v in AXES.items()}]
+    elif a.design == "random":
+        rng = random.Random(a.seed)
+        pts = [{k: rng.uniform(v[1], v[2]) for k, v in AXES.items()} for _ in range(a.samples)]
+    else:
+        seen = set()
+        for x, y in itertools.combinations(AXES, 2):
+            for vx in levels(AXES[x][1], AXES[x][2], a.levels):
+                for vy in levels(AXES[y][1], AXES[y][2], a.levels):
+                    p = dict(nominal)
+                    p[x], p[y] = vx, vy
+                    key = tuple(sorted(p.items()))
+                    if key not in seen:
+                        seen.add(key)
+                        pts.append(p)
+    return pts
+
+
+def run_one(a, idx, point, scenario, extra):
+    d = os.path.join(a.out, f"p{idx:04d}_{scenario}")
+    cmd = [a.sim, "--no-plots", "--quiet", "--plant", "realistic", "--scenario", scenario, "--out", d]
+    if a.duration:
+        cmd += ["--duration", str(a.duration)]
+    cmd += args_for(point) + extra
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        with open(os.path.join(d, "metrics.json")) as f:
+            m = json.load(f)
+        return bool(m["pass"]), m.get("failures", [])
+    except (OSError, ValueError, KeyError):
+        return False, [f"no metrics ({' '.join(cmd)})"]
+
+
+def plot_pairs(a, pts, passed):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib missing: no pairs.png")
+        return
+    names = list(AXES)
+    n = len(names)
+    fig, axs = plt.subplots(n - 1, n - 1, figsize=(2.2 * (n - 1), 2.2 * (n - 1)), squeeze=False)
+    for i in range(1, n):
+        for j in range(n - 1):
+            ax = axs[i - 1][j]
+            if j >= i:
+                ax.axis("off")
+                continue
+            x, y = names[j], names[i]
+            for p, ok in zip(pts, passed):
+                ax.scatter(p[x], p[y], c="tab:green" if ok else "tab:red", s=18, marker="o" if ok else "x")
+            if i == n - 1:
+                ax.set_xlabel(x, fontsize=7)
+            if j == 0:
+                ax.set_ylabel(y, fontsize=7)
+            ax.tick_params(labelsize=6)
+    fig.suptitle("survival over each pair of plant axes (green: every scenario passed)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "pairs.png"), dpi=90)
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, extra = argv[:i], argv[i + 1:]
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--design", choices=["pairs", "random", "corner"], default="pairs")
+    ap.add_argument("--levels", type=int, default=3)
+    ap.add_argument("--samples", type=int, default=50)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--scenarios", default="turn,gaits,push")
+    ap.add_argument("--duration", type=float, default=0.0, help="override every scenario's duration (s)")
+    ap.add_argument("-j", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--out", default="build/sweep")
+    ap.add_argument("--min-pass", type=float, default=0.0, help="exit 1 below this pass fraction")
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    pts = design(a)
+    scen = a.scenarios.split(",")
+    print(f"{len(pts)} points x {len(scen)} scenarios, -j {a.j}")
+    res = {}
+    with cf.ThreadPoolExecutor(max_workers=a.j) as ex:
+        fut = {ex.submit(run_one, a, i, p, s, extra): (i, s) for i, p in enumerate(pts) for s in scen}
+        for f in cf.as_completed(fut):
+            res[fut[f]] = f.result()
+    passed, rows = [], []
+    for i, p in enumerate(pts):
+        ok = all(res[(i, s)][0] for s in scen)
+        passed.append(ok)
+        rows.append({"point": p, "pass": ok, "scenarios": {s: {"pass": res[(i, s)][0], "failures": res[(i, s)][1]} for s in scen}})
+        if not ok:
+            bad = [f"{s}: {'; '.join(res[(i, s)][1]) or 'failed'}" for s in scen if not res[(i, s)][0]]
+            print("FAIL " + " ".join(f"{k}={v:.3g}" for k, v in p.items()) + " | " + " | ".join(bad))
+    frac = sum(passed) / len(passed) if passed else 0.0
+    print(f"passed {sum(passed)}/{len(passed)} points ({100 * frac:.1f} %)")
+    with open(os.path.join(a.out, "sweep.json"), "w") as f:
+        json.dump({"design": a.design, "axes": AXES, "extra_args": extra, "pass_fraction": frac, "points": rows}, f, indent=1)
+    if a.design == "pairs":
+        plot_pairs(a, pts, passed)
+    return 0 if frac >= a.min_pass else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
