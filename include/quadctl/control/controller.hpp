@@ -202,16 +202,13 @@ class Controller {
     const auto& fc = cfg_.friction_estimator;
     if (!friction_.started()) friction_.reset(fc, model_.damping, model_.friction);
     if (!sent_ || !fc.enabled) return;
+    // Eq. 61 (JointCommand::torque) at both ends of the tick, each saturated as the motor does.
+    const JointVector a = out_.torque(last_q_.template tail<nj>(), last_v_.template tail<nj>());
+    const JointVector b = out_.torque(q_.template tail<nj>(), v_.template tail<nj>());
     JointVector tau_app;
-    const JointVector q0 = last_q_.template tail<nj>();
-    const JointVector v0 = last_v_.template tail<nj>();
-    const JointVector q1 = q_.template tail<nj>();
-    const JointVector v1 = v_.template tail<nj>();
     for (int i = 0; i < nj; ++i) {
       const double lim = model_.tau_max[i];
-      const double a = out_.kp[i] * (out_.q_des[i] - q0[i]) + out_.kd[i] * (out_.v_des[i] - v0[i]) + out_.tau_ff[i];
-      const double b = out_.kp[i] * (out_.q_des[i] - q1[i]) + out_.kd[i] * (out_.v_des[i] - v1[i]) + out_.tau_ff[i];
-      tau_app[i] = 0.5 * (std::clamp(a, -lim, lim) + std::clamp(b, -lim, lim));
+      tau_app[i] = 0.5 * (std::clamp(a[i], -lim, lim) + std::clamp(b[i], -lim, lim));
     }
     std::array<bool, kLegs> sampling{};
     for (int l = 0; l < kLegs; ++l) sampling[l] = !ref_.stance[l] && !in.contact[l] && !last_contact_[l];
