@@ -15,3 +15,34 @@
 #include "quadctl/planner/planner_all.hpp"
 #include "quadctl/wbc/whole_body_controller.hpp"
 #include "quadctl/control/controller.hpp"
+
+/// \file
+/// The whole real-time core in one include; conventions in docs/api.md.
+
+/// \namespace quadctl
+/// Spatial algebra, the robot model and the rigid-body algorithms (layers
+/// math, spatial, model, dynamics, io): Featherstone's algorithms on a tree
+/// known at compile time; q and v as in model/model.hpp (world-frame base
+/// velocity).
+/// \namespace quadctl::qp
+/// The dense, fixed-size, heap-free dual active-set QP solver
+/// (Goldfarb-Idnani) used by the planner and the whole-body controller.
+/// \namespace quadctl::estimation
+/// The floating-base state a robot does not measure (pose and world
+/// velocities) from the IMU, the encoders and contact estimates.
+/// \namespace quadctl::planner
+/// The motion planner of the paper's Sect. 2: gait, body reference,
+/// footholds, swing trajectories and the single-rigid-body force QP.
+/// \namespace quadctl::planner::gaits
+/// The paper's gaits as GaitParams (periods, duty factors, phase offsets).
+/// \namespace quadctl::wbc
+/// The whole-body controller of the paper's Sect. 3: tasks on
+/// z = [vdot; lambda], the strict hierarchy or one weighted QP.
+/// \namespace quadctl::wbc::builtin
+/// The paper's nine tasks as task types (eqs. 35-47), in TaskId order.
+/// \namespace quadctl::control
+/// One control tick (Controller), its configuration, the joint command,
+/// safety, start-up and the sensors-to-motors Pipeline.
+/// \namespace quadctl::robot
+/// The boundary records between a robot SDK (or a simulator) and quadctl:
+/// LowState in, LowCommand out.

@@ -4,11 +4,13 @@
 
 namespace quadctl {
 
+/// Base orientation (base -> world) from q[3..6] = (x, y, z, w).
 template <class ModelT>
 Quat baseQuaternion(const typename ModelT::ConfigVector& q) {
   return Quat(q[6], q[3], q[4], q[5]);  // Eigen's ctor takes (w, x, y, z)
 }
 
+/// Write quat (base -> world) into q[3..6] as (x, y, z, w).
 template <class ModelT>
 void setBaseQuaternion(typename ModelT::ConfigVector& q, const Quat& quat) {
   q.template segment<4>(3) = quat.coeffs();  // coeffs() is (x, y, z, w)

@@ -5,14 +5,15 @@
 
 namespace quadctl {
 
+/// Spatial inertia of a rigid body (or of a composite of bodies) in one frame.
 struct Inertia {
-  double m = 0.0;
-  Vec3 c = Vec3::Zero();
-  Mat3 Ic = Mat3::Zero();
+  double m = 0.0;  ///< mass, kg
+  Vec3 c = Vec3::Zero();  ///< centre of mass in this frame, m
+  Mat3 Ic = Mat3::Zero();  ///< rotational inertia about the CoM, axes of this frame, kg m^2
 
   Inertia() = default;
-  Inertia(double m_, const Vec3& c_, const Mat3& Ic_) : m(m_), c(c_), Ic(Ic_) {}
-  static Inertia Zero() { return Inertia(); }
+  Inertia(double m_, const Vec3& c_, const Mat3& Ic_) : m(m_), c(c_), Ic(Ic_) {}  ///< From mass, CoM and inertia about the CoM.
+  static Inertia Zero() { return Inertia(); }  ///< No mass (the identity of operator+).
 
   /// Momentum h = I * v: linear m (v - c x w), angular about the origin.
   Force operator*(const Motion& mv) const {
@@ -30,7 +31,7 @@ struct Inertia {
                    o.m * (d2.squaredNorm() * Mat3::Identity() - d2 * d2.transpose());
     return Inertia(mt, ct, I);
   }
-  Inertia& operator+=(const Inertia& o) { return *this = *this + o; }
+  Inertia& operator+=(const Inertia& o) { return *this = *this + o; }  ///< In-place operator+.
 
   /// Rotational inertia about the frame origin.
   Mat3 inertiaAboutOrigin() const {

@@ -7,31 +7,34 @@
 
 namespace quadctl {
 
+/// A spatial motion vector (twist or spatial acceleration) in the coordinates
+/// of one frame; see the file comment for which frame each user stores.
 struct Motion {
-  Vec3 w = Vec3::Zero();
-  Vec3 v = Vec3::Zero();
+  Vec3 w = Vec3::Zero();  ///< angular part, rad/s (rad/s^2 for an acceleration)
+  Vec3 v = Vec3::Zero();  ///< linear part at the frame origin, m/s (m/s^2)
   Motion() = default;
-  Motion(const Vec3& w_, const Vec3& v_) : w(w_), v(v_) {}
-  static Motion Zero() { return Motion(); }
-  Motion operator+(const Motion& o) const { return Motion(w + o.w, v + o.v); }
-  Motion operator-(const Motion& o) const { return Motion(w - o.w, v - o.v); }
-  Motion operator*(double s) const { return Motion(w * s, v * s); }
-  Motion& operator+=(const Motion& o) { w += o.w; v += o.v; return *this; }
+  Motion(const Vec3& w_, const Vec3& v_) : w(w_), v(v_) {}  ///< From the angular and linear parts.
+  static Motion Zero() { return Motion(); }  ///< The zero motion.
+  Motion operator+(const Motion& o) const { return Motion(w + o.w, v + o.v); }  ///< Sum (same frame).
+  Motion operator-(const Motion& o) const { return Motion(w - o.w, v - o.v); }  ///< Difference (same frame).
+  Motion operator*(double s) const { return Motion(w * s, v * s); }  ///< Scaled by s.
+  Motion& operator+=(const Motion& o) { w += o.w; v += o.v; return *this; }  ///< In-place sum (same frame).
   /// Linear velocity of the body point at r (coordinates of this frame).
   Vec3 pointVelocity(const Vec3& r) const { return v + w.cross(r); }
 };
 
+/// A spatial force vector (wrench, or momentum) in the coordinates of one frame.
 struct Force {
-  Vec3 n = Vec3::Zero();
-  Vec3 f = Vec3::Zero();
+  Vec3 n = Vec3::Zero();  ///< moment about the frame origin, N m (angular momentum: kg m^2/s)
+  Vec3 f = Vec3::Zero();  ///< force, N (linear momentum: kg m/s)
   Force() = default;
-  Force(const Vec3& n_, const Vec3& f_) : n(n_), f(f_) {}
-  static Force Zero() { return Force(); }
-  Force operator+(const Force& o) const { return Force(n + o.n, f + o.f); }
-  Force operator-(const Force& o) const { return Force(n - o.n, f - o.f); }
-  Force& operator+=(const Force& o) { n += o.n; f += o.f; return *this; }
-  Force& operator-=(const Force& o) { n -= o.n; f -= o.f; return *this; }
-  double dot(const Motion& m) const { return n.dot(m.w) + f.dot(m.v); }
+  Force(const Vec3& n_, const Vec3& f_) : n(n_), f(f_) {}  ///< From the moment and the force.
+  static Force Zero() { return Force(); }  ///< The zero force.
+  Force operator+(const Force& o) const { return Force(n + o.n, f + o.f); }  ///< Sum (same frame).
+  Force operator-(const Force& o) const { return Force(n - o.n, f - o.f); }  ///< Difference (same frame).
+  Force& operator+=(const Force& o) { n += o.n; f += o.f; return *this; }  ///< In-place sum (same frame).
+  Force& operator-=(const Force& o) { n -= o.n; f -= o.f; return *this; }  ///< In-place difference (same frame).
+  double dot(const Motion& m) const { return n.dot(m.w) + f.dot(m.v); }  ///< Power f . m (W) for a wrench and a twist in the same frame.
 };
 
 /// Motion cross product m1 x m2 (derivative of a motion in a moving frame).
@@ -68,6 +71,7 @@ inline Eigen::Matrix<double, 6, 1> toVector(const Motion& m) {
   x << m.w, m.v;
   return x;
 }
+/// The 6-vector [n; f] of a force.
 inline Eigen::Matrix<double, 6, 1> toVector(const Force& f) {
   Eigen::Matrix<double, 6, 1> x;
   x << f.n, f.f;

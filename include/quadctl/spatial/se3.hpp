@@ -5,18 +5,20 @@
 
 namespace quadctl {
 
+/// A rigid transform {R, p} from frame B to frame A: x_A = R x_B + p
+/// (a placement: the pose of B in A).
 struct SE3 {
-  Mat3 R = Mat3::Identity();
-  Vec3 p = Vec3::Zero();
+  Mat3 R = Mat3::Identity();  ///< rotation, B -> A
+  Vec3 p = Vec3::Zero();  ///< origin of B in A coordinates (m)
 
   SE3() = default;
-  SE3(const Mat3& R_, const Vec3& p_) : R(R_), p(p_) {}
-  static SE3 Identity() { return SE3(); }
+  SE3(const Mat3& R_, const Vec3& p_) : R(R_), p(p_) {}  ///< From the rotation B -> A and B's origin in A.
+  static SE3 Identity() { return SE3(); }  ///< B = A.
 
-  Vec3 act(const Vec3& x) const { return R * x + p; }
-  Vec3 actInv(const Vec3& x) const { return R.transpose() * (x - p); }
-  SE3 operator*(const SE3& o) const { return SE3(R * o.R, R * o.p + p); }
-  SE3 inverse() const { return SE3(R.transpose(), -(R.transpose() * p)); }
+  Vec3 act(const Vec3& x) const { return R * x + p; }  ///< Point x given in B, expressed in A.
+  Vec3 actInv(const Vec3& x) const { return R.transpose() * (x - p); }  ///< Point x given in A, expressed in B.
+  SE3 operator*(const SE3& o) const { return SE3(R * o.R, R * o.p + p); }  ///< Composition: (A <- B) * (B <- C) = (A <- C).
+  SE3 inverse() const { return SE3(R.transpose(), -(R.transpose() * p)); }  ///< The transform from A to B.
 };
 
 /// Exp on SE(3) for a body twist (omega, v) (both in the moving frame):

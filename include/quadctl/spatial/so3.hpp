@@ -9,9 +9,9 @@
 
 namespace quadctl {
 
-using Vec3 = Eigen::Matrix<double, 3, 1>;
-using Mat3 = Eigen::Matrix<double, 3, 3>;
-using Quat = Eigen::Quaternion<double>;
+using Vec3 = Eigen::Matrix<double, 3, 1>;  ///< 3-vector; the frame and unit are the user's (see docs/api.md)
+using Mat3 = Eigen::Matrix<double, 3, 3>;  ///< 3x3 matrix; as a rotation, body -> world (p_W = R p_B)
+using Quat = Eigen::Quaternion<double>;  ///< unit quaternion, coeffs() (x, y, z, w), body -> world
 
 /// [w]x such that skew(w) * u = w.cross(u).
 inline Mat3 skew(const Vec3& w) {
@@ -99,20 +99,24 @@ inline Quat quatFromRotation(const Mat3& R) {
   return q;
 }
 
-inline Mat3 rotationFromQuat(const Quat& q) { return q.normalized().toRotationMatrix(); }
+inline Mat3 rotationFromQuat(const Quat& q) { return q.normalized().toRotationMatrix(); }  ///< Rotation matrix of q, normalised first (a slightly non-unit q is tolerated).
 
-/// Elementary rotations and the yaw of a rotation (Z-Y-X Euler, paper eq. 17).
+/// Rotation by a rad about the x axis.
 inline Mat3 rotX(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-inline Mat3 rotY(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-inline Mat3 rotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+inline Mat3 rotY(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }  ///< Rotation by a rad about the y axis.
+inline Mat3 rotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }  ///< Rotation by a rad about the z axis.
+/// Yaw (rad, in [-pi, pi]) of R in the Z-Y-X Euler convention (paper eq. 17):
+/// the heading of the body's x axis in the world's horizontal plane.
 inline double yawOf(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 /// Z-Y-X Euler angles (roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll).
-/// For display and logs only: control errors go through logSO3.
+/// Used for the body reference's tilt limit and for logs; control errors go
+/// through logSO3 (no singularity at pitch +-pi/2).
 inline Vec3 rpyFromRotation(const Mat3& R) {
   const double pitch = std::asin(std::min(1.0, std::max(-1.0, -R(2, 0))));
   return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
 }
+/// Inverse of rpyFromRotation: R = Rz(yaw) Ry(pitch) Rx(roll), rpy = (roll, pitch, yaw) rad.
 inline Mat3 rotationFromRpy(const Vec3& rpy) {
   return rotZ(rpy.z()) * rotY(rpy.y()) * rotX(rpy.x());
 }
