@@ -12,6 +12,8 @@
 
 namespace quadctl {
 
+/// Fill every term listed in this file's comment for the state (q, v)
+/// (conventions of model.hpp), with one forward-kinematics pass.
 template <class ModelT>
 void computeAllTerms(const ModelT& model, Data<ModelT>& data, const typename ModelT::ConfigVector& q,
                      const typename ModelT::TangentVector& v) {

@@ -101,10 +101,13 @@
 
 namespace quadctl {
 
+/// Thrown by loadUrdf / loadUrdfFromString: what() says what is wrong and, where it
+/// applies, in which link or joint (loadUrdf prefixes the path).
 struct UrdfError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How to read a URDF that does not follow the defaults (base link, leg names, foot links).
 struct UrdfOptions {
   /// Link used as the floating base; empty: the root (massless fixed root skipped).
   std::string base_link = "";
@@ -115,12 +118,13 @@ struct UrdfOptions {
   std::string foot_keyword = "foot";
 };
 
+/// What loadUrdf returns: the Model and the URDF names behind its indices.
 template <int Legs, int JointsPerLeg>
 struct UrdfModel {
-  Model<Legs, JointsPerLeg> model;
-  std::string robot_name;
+  Model<Legs, JointsPerLeg> model;  ///< the robot, in the conventions of model.hpp
+  std::string robot_name;  ///< the URDF's robot name
   std::string base_link;                                ///< link whose frame is the base frame
-  std::array<std::string, Legs * JointsPerLeg> joint_names;
+  std::array<std::string, Legs * JointsPerLeg> joint_names;  ///< URDF joint name of each joint index
   std::array<std::string, Legs> foot_names;             ///< foot link names
   std::array<std::string, Legs> leg_names;              ///< prefixes, or topology names
   bool legs_from_names = false;                         ///< true: prefixes matched

@@ -57,7 +57,7 @@ struct Model {
   /// `<dynamics damping friction>`, used by the joint command's friction
   /// compensation; armature (kg m^2) = reflected rotor inertia N^2 I_rotor,
   /// added to M's joint diagonal by crba (URDF has no tag for it: set it
-  /// after loading, or UrdfOptions::armature).
+  /// after loading).
   JointVector damping = JointVector::Zero();  ///< N m s/rad, viscous damping per joint
   JointVector friction = JointVector::Zero();  ///< N m, Coulomb friction per joint (see damping)
   JointVector armature = JointVector::Zero();  ///< kg m^2, reflected rotor inertia per joint (see damping)
