@@ -22,6 +22,7 @@
 
 namespace quadctl::estimation {
 
+/// Gains and gates of the Mahony filter (file comment).
 struct AttitudeFilterParams {
   double kp = 1.0;            ///< 1/s, proportional gain on the tilt error
   double ki = 0.02;           ///< 1/s^2, gyro-bias gain
@@ -30,12 +31,15 @@ struct AttitudeFilterParams {
   double max_bias = 0.2;      ///< rad/s, bias estimate clamp
 };
 
+/// Mahony complementary filter: base orientation (base -> world) from gyro and
+/// accelerometer, both in the base (IMU) frame.
 class AttitudeFilter {
  public:
-  AttitudeFilterParams params;
+  AttitudeFilterParams params;  ///< may be changed between updates
 
-  explicit AttitudeFilter(const AttitudeFilterParams& p = AttitudeFilterParams()) noexcept : params(p) {}
+  explicit AttitudeFilter(const AttitudeFilterParams& p = AttitudeFilterParams()) noexcept : params(p) {}  ///< Identity attitude, zero bias.
 
+  /// Restart at attitude q (base -> world) with a gyro bias (rad/s, base frame).
   void reset(const Quat& q = Quat::Identity(), const Vec3& gyro_bias = Vec3::Zero()) noexcept {
     q_ = q.normalized();
     b_ = gyro_bias;
@@ -82,12 +86,12 @@ class AttitudeFilter {
   /// Gyro bias from a stationary average (e.g. while the robot lies still).
   void setGyroBias(const Vec3& b) noexcept { b_ = b; }
 
-  const Quat& quaternion() const noexcept { return q_; }
-  Mat3 rotation() const noexcept { return q_.toRotationMatrix(); }
-  const Vec3& gyroBias() const noexcept { return b_; }
-  const Vec3& angularVelocityBody() const noexcept { return w_body_; }
-  Vec3 angularVelocityWorld() const noexcept { return q_ * w_body_; }
-  double accelTrust() const noexcept { return trust_; }
+  const Quat& quaternion() const noexcept { return q_; }  ///< attitude, base -> world
+  Mat3 rotation() const noexcept { return q_.toRotationMatrix(); }  ///< attitude as R, base -> world
+  const Vec3& gyroBias() const noexcept { return b_; }  ///< rad/s, estimated gyro bias, base frame
+  const Vec3& angularVelocityBody() const noexcept { return w_body_; }  ///< rad/s, gyro - bias, base frame (what an IMU measures)
+  Vec3 angularVelocityWorld() const noexcept { return q_ * w_body_; }  ///< rad/s, R (gyro - bias), world frame (the omega of v)
+  double accelTrust() const noexcept { return trust_; }  ///< accelerometer weight c of the last update, in [0, 1]
 
  private:
   Quat q_ = Quat::Identity();

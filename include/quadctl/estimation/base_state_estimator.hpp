@@ -36,19 +36,21 @@
 
 namespace quadctl::estimation {
 
+/// Settings of BaseStateEstimator: the Kalman filter, the attitude filter, calibration.
 template <int Legs>
 struct BaseStateParams {
   typename KinematicInertialEstimator<Legs>::Settings kf;  ///< kf.ground_height: foot-point plane (ground + foot radius)
-  AttitudeFilterParams attitude;
+  AttitudeFilterParams attitude;  ///< used when the IMU's quaternion is not (use_imu_quaternion, LowState::has_quaternion)
   bool use_imu_quaternion = true;  ///< take LowState's quaternion when it has one
   int calibration_ticks = 250;     ///< stationary samples averaged for the biases (0.5 s at 500 Hz)
 };
 
+/// What the last BaseStateEstimator steps reported (frames and units per field).
 struct BaseStateDiagnostics {
   bool ok = true;                   ///< the KF's last step was finite
   bool attitude_ok = true;          ///< the IMU input was usable
-  bool calibrated = false;
-  bool from_imu_quaternion = false;
+  bool calibrated = false;  ///< calibrate*() completed: gyro and accelerometer biases set
+  bool from_imu_quaternion = false;  ///< the attitude is the IMU's own quaternion (else the Mahony filter)
   Vec3 gyro_bias = Vec3::Zero();    ///< rad/s, body
   Vec3 accel_bias = Vec3::Zero();   ///< m/s^2, body
   Vec3 accel_world = Vec3::Zero();  ///< m/s^2, gravity removed (the KF's input)
@@ -59,17 +61,21 @@ struct BaseStateDiagnostics {
   int contacts = 0;                 ///< feet the KF used as stance
 };
 
+/// Floating-base state from the IMU (base frame), encoders and contacts: q and v
+/// in the convention of model.hpp (world-frame base velocity). Steps per tick:
+/// attitude(), kinematics(), correct() (file comment).
 template <class ModelT>
 class BaseStateEstimator {
  public:
-  static constexpr int L = ModelT::kLegs;
-  static constexpr int nj = ModelT::nj;
-  using JointVector = typename ModelT::JointVector;
-  using ConfigVector = typename ModelT::ConfigVector;
-  using TangentVector = typename ModelT::TangentVector;
-  using Params = BaseStateParams<L>;
-  using Kf = KinematicInertialEstimator<L>;
+  static constexpr int L = ModelT::kLegs;  ///< legs
+  static constexpr int nj = ModelT::nj;  ///< joints
+  using JointVector = typename ModelT::JointVector;  ///< per joint (rad or rad/s)
+  using ConfigVector = typename ModelT::ConfigVector;  ///< q = [p world, quat xyzw base -> world, joints]
+  using TangentVector = typename ModelT::TangentVector;  ///< v = [v world, omega world, qd]
+  using Params = BaseStateParams<L>;  ///< settings
+  using Kf = KinematicInertialEstimator<L>;  ///< the position / velocity filter
 
+  /// Copies the model; not calibrated, at the origin until reset() and correct().
   BaseStateEstimator(const ModelT& model, const Params& p) : model_(model), params_(p), attitude_(p.attitude) {
     kf_.settings = p.kf;
     q_ = neutralConfiguration(model);
@@ -77,7 +83,7 @@ class BaseStateEstimator {
     for (int l = 0; l < L; ++l) rel_pos_[l].setZero(), rel_vel_[l].setZero();
   }
 
-  Params& params() { return params_; }
+  Params& params() { return params_; }  ///< settings; kf changes apply at the next correct()
 
   /// Re-anchor: horizontal position xy (m, world), height from the kinematics
   /// of the contact feet at the next correct(), zero velocity, biases kept.
@@ -88,6 +94,7 @@ class BaseStateEstimator {
   }
 
   // ---- calibration (robot at rest) ---------------------------------------------------
+  /// Start (or restart) averaging stationary IMU samples for the biases.
   void calibrateBegin() noexcept {
     cal_n_ = 0;
     cal_gyro_.setZero();
@@ -112,10 +119,13 @@ class BaseStateEstimator {
     diag_.calibrated = true;
     return true;
   }
-  bool calibrated() const noexcept { return diag_.calibrated; }
-  void setAccelBias(const Vec3& b) noexcept { accel_bias_ = b; }
+  bool calibrated() const noexcept { return diag_.calibrated; }  ///< calibrateSample() has completed once
+  void setAccelBias(const Vec3& b) noexcept { accel_bias_ = b; }  ///< m/s^2, accelerometer bias in the base frame (instead of calibrating)
 
   // ---- 1. attitude ------------------------------------------------------------------------
+  /// Step 1: orientation from the IMU's quaternion quat_xyzw (base -> world) when
+  /// has_quat and params().use_imu_quaternion, else from gyro (rad/s) and accel
+  /// (m/s^2), both base frame, over dt (s). False (state kept) on unusable input.
   bool attitude(const Eigen::Matrix<double, 4, 1>& quat_xyzw, bool has_quat, const Vec3& gyro, const Vec3& accel,
                 double dt) noexcept {
     bool ok;
@@ -134,6 +144,8 @@ class BaseStateEstimator {
   }
 
   // ---- 2. leg kinematics --------------------------------------------------------------------
+  /// Step 2: leg odometry from joint angles qj (rad) and rates dqj (rad/s) at the
+  /// attitude of step 1; dt (s) predicts the foot heights and speeds.
   void kinematics(const JointVector& qj, const JointVector& dqj, double dt) {
     setBaseQuaternion<ModelT>(q_, attitude_.quaternion());
     q_.template tail<nj>() = qj;
@@ -153,11 +165,13 @@ class BaseStateEstimator {
       foot_speed_[l] = (v_pred + rel_vel_[l]).norm();
     }
   }
-  double footHeight(int l) const noexcept { return foot_height_[l]; }
-  double footSpeed(int l) const noexcept { return foot_speed_[l]; }
-  const std::array<Vec3, L>& footRelativePositions() const noexcept { return rel_pos_; }
+  double footHeight(int l) const noexcept { return foot_height_[l]; }  ///< m, predicted height of foot l above the foot-point plane (ContactEstimator input)
+  double footSpeed(int l) const noexcept { return foot_speed_[l]; }  ///< m/s, predicted world speed of foot l (ContactEstimator input)
+  const std::array<Vec3, L>& footRelativePositions() const noexcept { return rel_pos_; }  ///< m, foot minus base position, world-aligned
 
   // ---- 3. Kalman filter -------------------------------------------------------------------------
+  /// Step 3: the Kalman filter with the contact decision (true: stance) over dt (s);
+  /// false when the filter rejected the step (diagnostics().ok).
   bool correct(const std::array<bool, L>& contact, double dt) {
     kf_.settings = params_.kf;
     const Mat3 R = attitude_.rotation();
@@ -198,12 +212,12 @@ class BaseStateEstimator {
 
   /// The estimated state in the Controller's convention: q = [p, quat, joints], v = [v, w world, dq].
   const ConfigVector& q() const noexcept { return q_; }
-  const TangentVector& v() const noexcept { return v_; }
-  const AttitudeFilter& attitudeFilter() const noexcept { return attitude_; }
-  AttitudeFilter& attitudeFilter() noexcept { return attitude_; }
-  const Kf& filter() const noexcept { return kf_; }
-  const BaseStateDiagnostics& diagnostics() const noexcept { return diag_; }
-  const Data<ModelT>& data() const noexcept { return data_; }
+  const TangentVector& v() const noexcept { return v_; }  ///< see q()
+  const AttitudeFilter& attitudeFilter() const noexcept { return attitude_; }  ///< the Mahony filter
+  AttitudeFilter& attitudeFilter() noexcept { return attitude_; }  ///< the Mahony filter (e.g. to change its gains)
+  const Kf& filter() const noexcept { return kf_; }  ///< the Kalman filter (position, velocity, covariance)
+  const BaseStateDiagnostics& diagnostics() const noexcept { return diag_; }  ///< last steps' report
+  const Data<ModelT>& data() const noexcept { return data_; }  ///< kinematics of step 2, with the base at the world origin and zero base linear velocity
 
  private:
   ModelT model_;

@@ -38,6 +38,7 @@
 
 namespace quadctl::estimation {
 
+/// Sources' models, weights and the decision rule of ContactEstimator (file comment).
 struct ContactParams {
   double phase_sigma = 0.05;      ///< phase units: width of the uncertain band at a planned switch
   double p_stand = 0.9;           ///< phase prior of a stance with no scheduled lift-off (standing)
@@ -47,11 +48,11 @@ struct ContactParams {
   double height_sigma = 0.01;     ///< m
   double speed_mu = 0.3;          ///< m/s, foot speed at p = 0.5
   double speed_sigma = 0.15;      ///< m/s
-  double w_phase = 1.0;           ///< information weights of the sources
+  double w_phase = 1.0;  ///< information weight of the gait phase (the other weights: per source)
   double w_force = 2.0;           ///< foot force sensor
   double w_force_torque = 1.0;    ///< force estimated from joint torques (noisier)
-  double w_height = 1.0;
-  double w_speed = 0.5;
+  double w_height = 1.0;  ///< foot height (from the base state estimate)
+  double w_speed = 0.5;  ///< foot speed (from the base state estimate)
   double threshold = 0.5;         ///< p above it: contact
   double hysteresis = 0.1;        ///< leaving contact needs p < threshold - hysteresis, entering > threshold + hysteresis
   double early_min_phase = 0.4;   ///< swing phase before which a force is lift-off, not touch-down
@@ -70,13 +71,15 @@ struct ContactLegInput {
   double speed = 0.0;          ///< m/s, foot point speed in world
 };
 
+/// What happened at a foot relative to the gait schedule this tick.
 enum class ContactEvent : int {
-  None = 0,
+  None = 0,  ///< as planned
   EarlyTouchDown,  ///< touched during the planned swing (switched to stance)
   LateTouchDown,   ///< planned stance, not touched yet (swing extended downward)
   Missed,          ///< planned stance never touched within missed_time
 };
 
+/// Name of an event for logs.
 inline const char* toString(ContactEvent e) {
   switch (e) {
     case ContactEvent::None: return "none";
@@ -87,24 +90,28 @@ inline const char* toString(ContactEvent e) {
   return "unknown";
 }
 
+/// ContactEstimator's result for one foot.
 struct ContactLegEstimate {
   double probability = 1.0;  ///< fused
-  double p_phase = 1.0, p_force = 1.0, p_height = 1.0, p_speed = 1.0;
+  double p_phase = 1.0, p_force = 1.0, p_height = 1.0, p_speed = 1.0;  ///< per-source contact probabilities (file comment), each in [0, 1]
   bool contact = true;       ///< the decision (what the state estimator and the WBC use)
-  ContactEvent event = ContactEvent::None;
+  ContactEvent event = ContactEvent::None;  ///< this tick's event
   double late_time = 0.0;    ///< s since the planned touch-down without contact
   double extension = 0.0;    ///< m, downward swing extension (late touch-down rule)
 };
 
+/// Per-foot contact probability and decision from the gait phase, the foot
+/// force, height and speed (file comment). Heap-free.
 template <int Legs>
 class ContactEstimator {
  public:
-  using Inputs = std::array<ContactLegInput, Legs>;
-  using Estimates = std::array<ContactLegEstimate, Legs>;
+  using Inputs = std::array<ContactLegInput, Legs>;  ///< one input per foot
+  using Estimates = std::array<ContactLegEstimate, Legs>;  ///< one estimate per foot
 
-  ContactParams params;
+  ContactParams params;  ///< may be changed between updates
   bool force_from_torque = false;  ///< the force input is footForcesFromTorque's (weight w_force_torque)
 
+  /// All feet in contact until the first update.
   explicit ContactEstimator(const ContactParams& p = ContactParams()) : params(p) { reset(); }
 
   /// All feet in contact (a robot standing or lying), no events.
@@ -116,6 +123,7 @@ class ContactEstimator {
     }
   }
 
+  /// One tick (dt in s): fuse the sources, decide, detect events.
   const Estimates& update(const Inputs& in, double dt) {
     const ContactParams& P = params;
     for (int l = 0; l < Legs; ++l) {
@@ -168,19 +176,21 @@ class ContactEstimator {
     return est_;
   }
 
-  const Estimates& estimates() const { return est_; }
+  const Estimates& estimates() const { return est_; }  ///< the last update's estimates
+  /// The decisions (true: stance), per foot.
   std::array<bool, Legs> contacts() const {
     std::array<bool, Legs> c{};
     for (int l = 0; l < Legs; ++l) c[l] = est_[l].contact;
     return c;
   }
+  /// Feet decided in stance.
   int numContacts() const {
     int n = 0;
     for (const auto& e : est_) n += e.contact;
     return n;
   }
 
-  static double cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+  static double cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }  ///< standard normal CDF Phi(z)
 
  private:
   double phaseProbability(const ContactLegInput& x) const {

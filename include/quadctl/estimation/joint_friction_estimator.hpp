@@ -24,8 +24,9 @@
 
 namespace quadctl::estimation {
 
+/// Settings of JointFrictionEstimator (units per field).
 struct JointFrictionEstimatorConfig {
-  bool enabled = true;
+  bool enabled = true;  ///< false: update() does nothing, the estimates stay at their last values
   double forgetting = 0.999;        ///< RLS forgetting factor per sample (memory ~ 1 / (1 - f) samples)
   double min_speed = 0.3;           ///< rad/s, slower samples are not used
   double coulomb_velocity = 0.05;   ///< v_c, rad/s (as JointGainConfig::coulomb_velocity)
@@ -37,13 +38,15 @@ struct JointFrictionEstimatorConfig {
   int settle_ticks = 15;            ///< swing ticks after lift-off or contact before sampling
 };
 
+/// Per-joint viscous damping D (N m s/rad) and Coulomb friction Fc (N m) by
+/// recursive least squares on the swing legs' joint rows (file comment). Heap-free.
 template <class ModelT>
 class JointFrictionEstimator {
  public:
-  static constexpr int Nj = ModelT::nj, Nv = ModelT::nv, Legs = ModelT::kLegs, J = ModelT::kJointsPerLeg;
-  using JointVector = typename ModelT::JointVector;
-  using TangentVector = typename ModelT::TangentVector;
-  using MassMatrix = typename ModelT::MassMatrix;
+  static constexpr int Nj = ModelT::nj, Nv = ModelT::nv, Legs = ModelT::kLegs, J = ModelT::kJointsPerLeg;  ///< joints, velocity dimension, legs, joints per leg
+  using JointVector = typename ModelT::JointVector;  ///< per joint
+  using TangentVector = typename ModelT::TangentVector;  ///< layout of v (world-frame base block)
+  using MassMatrix = typename ModelT::MassMatrix;  ///< M on v
 
   /// Start from the model's values (the prior) with its confidence.
   void reset(const JointFrictionEstimatorConfig& c, const JointVector& damping, const JointVector& coulomb) {
@@ -59,7 +62,7 @@ class JointFrictionEstimator {
     have_prev_ = false;
     started_ = true;
   }
-  bool started() const { return started_; }
+  bool started() const { return started_; }  ///< reset() has been called (before it, update() does nothing)
 
   /// One tick. M, h: the mass matrix and nonlinear effects at the current
   /// state; v the current velocity; tau_applied the mean joint torque the
@@ -102,8 +105,8 @@ class JointFrictionEstimator {
   /// Forget the previous sample (after a fault or a gap in the state).
   void interrupt() { have_prev_ = false; swing_ticks_.fill(0); }
 
-  const JointVector& damping() const { return damping_; }
-  const JointVector& coulomb() const { return coulomb_; }
+  const JointVector& damping() const { return damping_; }  ///< N m s/rad, current estimate of D per joint
+  const JointVector& coulomb() const { return coulomb_; }  ///< N m, current estimate of Fc per joint
   /// Samples used per joint since reset.
   int samples(int j) const { return samples_[static_cast<size_t>(j)]; }
 

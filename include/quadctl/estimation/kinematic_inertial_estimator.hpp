@@ -22,36 +22,40 @@
 
 namespace quadctl {
 
+/// Linear Kalman filter on x = [p; v; f_1 .. f_L] (world; see the file comment).
+/// Heap-free; the attitude comes from upstream (AttitudeFilter or the IMU).
 template <int Legs>
 class KinematicInertialEstimator {
  public:
-  static constexpr int nx = 6 + 3 * Legs;
-  static constexpr int ny = 7 * Legs;
-  using StateVector = Eigen::Matrix<double, nx, 1>;
-  using StateMatrix = Eigen::Matrix<double, nx, nx>;
+  static constexpr int nx = 6 + 3 * Legs;  ///< state dimension: base position, base velocity, one foot point per leg
+  static constexpr int ny = 7 * Legs;  ///< measurements: relative foot position 3, foot velocity 3, height 1 per leg
+  using StateVector = Eigen::Matrix<double, nx, 1>;  ///< x = [p (m); v (m/s); foot points (m)], world
+  using StateMatrix = Eigen::Matrix<double, nx, nx>;  ///< covariance of x, units of x squared
 
+  /// Noise standard deviations (SI units) and the ground plane.
   struct Settings {
     double accel_noise = 0.5;         ///< m/s^2, accelerometer (std dev)
     double foot_noise_stance = 0.002; ///< m/s^(1/2), foot drift in stance
-    double foot_noise_swing = 1e3;    ///< effectively unknown
+    double foot_noise_swing = 1e3;  ///< m/s^(1/2), foot drift in swing: effectively unknown
     double kin_pos_noise = 0.005;     ///< m, leg kinematics position
     double kin_vel_noise = 0.05;      ///< m/s, leg kinematics velocity
     double height_noise = 0.005;      ///< m, foot height in stance
-    double swing_noise = 1e3;         ///< measurement noise of a swinging leg
-    double ground_height = 0.0;       ///< foot-point height in stance
+    double swing_noise = 1e3;  ///< m (m/s), measurement noise of a swinging leg: no weight
+    double ground_height = 0.0;  ///< m, world z of the foot points in stance
   };
 
+  /// One tick's inputs: world acceleration and leg kinematics (world-aligned).
   struct Measurement {
     Vec3 accel = Vec3::Zero();                 ///< base acceleration, world, gravity removed
     std::array<Vec3, Legs> foot_rel_pos{};     ///< f_l - p, world-aligned
     std::array<Vec3, Legs> foot_rel_vel{};     ///< d/dt (f_l - p) with the foot at rest
-    std::array<bool, Legs> contact{};
+    std::array<bool, Legs> contact{};  ///< stance per leg: only stance feet correct p and v
     Measurement() {
       for (int l = 0; l < Legs; ++l) foot_rel_pos[l].setZero(), foot_rel_vel[l].setZero();
     }
   };
 
-  Settings settings;
+  Settings settings;  ///< may be changed between updates
 
   /// Start from a known base position/velocity and the current kinematics.
   void reset(const Vec3& p, const Vec3& v, const std::array<Vec3, Legs>& foot_rel_pos) {
@@ -136,13 +140,13 @@ class KinematicInertialEstimator {
     reset(Vec3::Zero(), Vec3::Zero(), zero);
   }
 
-  Vec3 position() const { return x_.template head<3>(); }
-  Vec3 velocity() const { return x_.template segment<3>(3); }
-  Vec3 foot(int l) const { return x_.template segment<3>(6 + 3 * l); }
-  const StateMatrix& covariance() const { return P_; }
+  Vec3 position() const { return x_.template head<3>(); }  ///< m, base position, world
+  Vec3 velocity() const { return x_.template segment<3>(3); }  ///< m/s, base linear velocity (of the base origin), world
+  Vec3 foot(int l) const { return x_.template segment<3>(6 + 3 * l); }  ///< m, estimated foot point of leg l, world
+  const StateMatrix& covariance() const { return P_; }  ///< P of the last step (units of x squared)
   /// y - H x of the last correction: [foot positions; -foot velocities; heights].
   const Eigen::Matrix<double, ny, 1>& innovation() const { return innov_; }
-  bool ok() const { return ok_; }
+  bool ok() const { return ok_; }  ///< false: the last update() was rejected (non-finite input or a failed factorisation), state kept
 
  private:
   StateVector x_;

@@ -16,15 +16,17 @@ enum class MotorMode : int {
   Servo,       ///< the hybrid command applies
 };
 
+/// The hybrid per-joint command sent to the motor drivers (eq. 61), the output
+/// of control::Pipeline.
 template <int Legs, int JointsPerLeg>
 struct LowCommand {
-  static constexpr int kLegs = Legs;
-  static constexpr int kJointsPerLeg = JointsPerLeg;
-  static constexpr int nj = Legs * JointsPerLeg;
-  using JointVector = Eigen::Matrix<double, nj, 1>;
+  static constexpr int kLegs = Legs;  ///< legs
+  static constexpr int kJointsPerLeg = JointsPerLeg;  ///< joints per leg
+  static constexpr int nj = Legs * JointsPerLeg;  ///< joints
+  using JointVector = Eigen::Matrix<double, nj, 1>;  ///< per joint, order of model.hpp
 
   std::uint64_t sequence = 0;  ///< the LowState::sequence this command answers
-  MotorMode mode = MotorMode::Servo;
+  MotorMode mode = MotorMode::Servo;  ///< Off: the drivers ignore the other fields
   JointVector q_des = JointVector::Zero();   ///< rad
   JointVector dq_des = JointVector::Zero();  ///< rad/s
   JointVector kp = JointVector::Zero();      ///< N m / rad
@@ -35,6 +37,7 @@ struct LowCommand {
   JointVector torque(const JointVector& q, const JointVector& dq) const {
     return kp.cwiseProduct(q_des - q) + kd.cwiseProduct(dq_des - dq) + tau_ff;
   }
+  /// Every field finite (a command safe to send).
   bool allFinite() const {
     return q_des.allFinite() && dq_des.allFinite() && kp.allFinite() && kd.allFinite() && tau_ff.allFinite();
   }

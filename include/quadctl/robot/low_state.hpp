@@ -20,14 +20,16 @@
 
 namespace quadctl::robot {
 
+/// One sample of a robot's low-level state (file comment): joints, IMU in the
+/// base frame, foot forces. The input of control::Pipeline.
 template <int Legs, int JointsPerLeg>
 struct LowState {
-  static constexpr int kLegs = Legs;
-  static constexpr int kJointsPerLeg = JointsPerLeg;
-  static constexpr int nj = Legs * JointsPerLeg;
-  using JointVector = Eigen::Matrix<double, nj, 1>;
-  using Vec3 = Eigen::Matrix<double, 3, 1>;
-  using Vec4 = Eigen::Matrix<double, 4, 1>;
+  static constexpr int kLegs = Legs;  ///< legs
+  static constexpr int kJointsPerLeg = JointsPerLeg;  ///< joints per leg
+  static constexpr int nj = Legs * JointsPerLeg;  ///< joints
+  using JointVector = Eigen::Matrix<double, nj, 1>;  ///< per joint, order of model.hpp
+  using Vec3 = Eigen::Matrix<double, 3, 1>;  ///< 3-vector (frame per field)
+  using Vec4 = Eigen::Matrix<double, 4, 1>;  ///< quaternion coefficients (x, y, z, w)
 
   // Stamp. A sample whose sequence AND time equal the previous one's is a
   // repeat (the transport re-delivered its buffer): the watchdog counts it as
