@@ -24,22 +24,24 @@ namespace detail {
 constexpr int cap(int m) { return m > 2 ? m : 2; }
 }  // namespace detail
 
+/// A dense convex QP (file comment) with run-time sizes n <= NMax, meq <= MEqMax,
+/// min <= MInMax and inline storage (no heap).
 template <int NMax, int MEqMax, int MInMax>
 struct Problem {
   static_assert(NMax >= 1 && MEqMax >= 0 && MInMax >= 0, "invalid QP bounds");
-  static constexpr int kNMax = NMax;
-  static constexpr int kMEqMax = MEqMax;
-  static constexpr int kMInMax = MInMax;
+  static constexpr int kNMax = NMax;  ///< most variables
+  static constexpr int kMEqMax = MEqMax;  ///< most equality rows
+  static constexpr int kMInMax = MInMax;  ///< most inequality rows
 
-  BoundedMatrix<NMax, NMax> H;
-  BoundedVector<NMax> g;
-  BoundedMatrix<detail::cap(MEqMax), NMax> A;  // = BoundedMatrix<MEqMax, NMax> for MEqMax >= 2
-  BoundedVector<detail::cap(MEqMax)> b;
-  BoundedMatrix<detail::cap(MInMax), NMax> C;  // = BoundedMatrix<MInMax, NMax> for MInMax >= 2
-  BoundedVector<detail::cap(MInMax)> l, u;
+  BoundedMatrix<NMax, NMax> H;  ///< n x n Hessian, symmetric positive semidefinite
+  BoundedVector<NMax> g;  ///< n, linear cost
+  BoundedMatrix<detail::cap(MEqMax), NMax> A;  ///< meq x n equality matrix (A x = b); capacity = MEqMax for MEqMax >= 2
+  BoundedVector<detail::cap(MEqMax)> b;  ///< meq, equality right-hand side
+  BoundedMatrix<detail::cap(MInMax), NMax> C;  ///< min x n inequality matrix (l <= C x <= u); capacity = MInMax for MInMax >= 2
+  BoundedVector<detail::cap(MInMax)> l, u;  ///< min, lower and upper bounds (-inf / +inf: that side is open)
 
-  Problem() { resize(0, 0, 0); }
-  Problem(int n, int meq, int min) { resize(n, meq, min); }
+  Problem() { resize(0, 0, 0); }  ///< Empty (n = meq = min = 0).
+  Problem(int n, int meq, int min) { resize(n, meq, min); }  ///< Sized and zeroed as by resize().
 
   /// Sets the sizes and zeroes everything; l = -inf, u = +inf (rows inactive).
   /// Sizes must be within the template bounds (Eigen asserts otherwise).
@@ -54,9 +56,9 @@ struct Problem {
     u.setConstant(min, inf);
   }
 
-  int n() const { return static_cast<int>(g.size()); }
-  int meq() const { return static_cast<int>(b.size()); }
-  int min() const { return static_cast<int>(l.size()); }
+  int n() const { return static_cast<int>(g.size()); }  ///< number of variables
+  int meq() const { return static_cast<int>(b.size()); }  ///< number of equality rows
+  int min() const { return static_cast<int>(l.size()); }  ///< number of inequality rows
 };
 
 }  // namespace quadctl::qp

@@ -33,7 +33,7 @@ struct Solution {
 
 /// How the solve went (OSQP's "info"): small, cheap to copy into diagnostics.
 struct Info {
-  Status status = Status::InvalidInput;
+  Status status = Status::InvalidInput;  ///< outcome of the solve (status.hpp); InvalidInput until solved
   int num_active = 0;        ///< number of active inequality rows
   int iterations = 0;        ///< active-set changes (see Settings::max_iterations)
   bool warm_started = false; ///< true if the warm-start guess was used and succeeded
@@ -49,11 +49,11 @@ struct Info {
 /// r.solution() and r.info() for either part alone).
 template <int NMax, int MEqMax, int MInMax>
 struct Result : Solution<NMax, MEqMax, MInMax>, Info {
-  using SolutionType = Solution<NMax, MEqMax, MInMax>;
-  SolutionType& solution() { return *this; }
-  const SolutionType& solution() const { return *this; }
-  Info& info() { return *this; }
-  const Info& info() const { return *this; }
+  using SolutionType = Solution<NMax, MEqMax, MInMax>;  ///< the primal / dual part
+  SolutionType& solution() { return *this; }  ///< the Solution part
+  const SolutionType& solution() const { return *this; }  ///< the Solution part
+  Info& info() { return *this; }  ///< the Info part
+  const Info& info() const { return *this; }  ///< the Info part
 };
 
 }  // namespace quadctl::qp

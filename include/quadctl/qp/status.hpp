@@ -23,6 +23,7 @@ namespace quadctl::qp {
 ///                (Cholesky of H + eps I fails), or invalid settings.
 enum class Status { Optimal, Infeasible, Unbounded, MaxIterations, InvalidInput };
 
+/// Name of a status for logs.
 inline const char* toString(Status s) {
   switch (s) {
     case Status::Optimal: return "Optimal";
