@@ -52,16 +52,18 @@
 
 namespace quadctl::qp {
 
+/// Dense dual active-set QP solver (Goldfarb-Idnani, file comment) for a Problem of
+/// the same bounds; heap-free, never throws, warm-started from the last active set.
 template <int NMax, int MEqMax, int MInMax>
 class Solver {
  public:
-  using ProblemType = Problem<NMax, MEqMax, MInMax>;
-  using ResultType = Result<NMax, MEqMax, MInMax>;
+  using ProblemType = Problem<NMax, MEqMax, MInMax>;  ///< the problem it solves
+  using ResultType = Result<NMax, MEqMax, MInMax>;  ///< what solve() fills
 
-  Settings settings;
+  Settings settings;  ///< may be changed between solves (validated by each solve)
 
   Solver() = default;
-  explicit Solver(const Settings& s) : settings(s) {}
+  explicit Solver(const Settings& s) : settings(s) {}  ///< With the given settings.
 
   /// Solves p into r. Never allocates, never throws. Returns r.status.
   Status solve(const ProblemType& p, ResultType& r) noexcept;
