@@ -34,7 +34,9 @@
 /// The motion planner of the paper's Sect. 2: gait, body reference,
 /// footholds, swing trajectories and the single-rigid-body force QP.
 /// \namespace quadctl::planner::gaits
-/// The paper's gaits as GaitParams (periods, duty factors, phase offsets).
+/// Gait presets (Gait<Legs>: period, duty factor, lift-off phases) for any
+/// even leg count: stand, wave (static walk), the alternating-group trots,
+/// tripod.
 /// \namespace quadctl::wbc
 /// The whole-body controller of the paper's Sect. 3: tasks on
 /// z = [vdot; lambda], the strict hierarchy or one weighted QP.

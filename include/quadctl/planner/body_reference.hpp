@@ -1,7 +1,8 @@
 #pragma once
 // Body motion reference (paper Sect. 2.2, eqs. 6-9).
 //
-// The commanded body twist (v_cmd, w_cmd, both in the body frame) is limited
+// The commanded twist (v_cmd in the heading frame, w_cmd in the reference's
+// body frame; the two agree for a level body) is limited
 // (speed per axis, acceleration per axis; non-finite commands are replaced
 // by zero) and integrated on SO(3)/SE(3) with Exp:
 //   R_{k+1} = R_k Exp(w dt)                                    (eq. 9)
@@ -25,13 +26,14 @@
 
 namespace quadctl::planner {
 
+/// Limits and anchoring of the body reference (units per field).
 struct BodyReferenceParams {
   double nominal_height = 0.30;  ///< CoM height above the ground, m (A1 trot height)
   double ground_height = 0.0;    ///< world z of the (flat) ground
-  Vec3 max_lin_vel = Vec3(1.5, 0.6, 0.0);   ///< |v_cmd| per body axis, m/s (z: ignored)
+  Vec3 max_lin_vel = Vec3(1.5, 0.6, 0.0);   ///< |v_cmd| per heading axis, m/s (z: ignored)
   Vec3 max_ang_vel = Vec3(2.5, 2.5, 2.5);   ///< |w_cmd| per body axis, rad/s
-  Vec3 max_lin_acc = Vec3(1.5, 1.5, 0.0);   ///< m/s^2 on the commanded velocity
-  Vec3 max_ang_acc = Vec3(8.0, 8.0, 8.0);   ///< rad/s^2 (Sect. 4.1 swings -2..2 rad/s in 1 s)
+  Vec3 max_lin_acc = Vec3(1.5, 1.5, 0.0);   ///< m/s^2 on the commanded velocity, per heading axis
+  Vec3 max_ang_acc = Vec3(8.0, 8.0, 8.0);   ///< rad/s^2 per body axis (Sect. 4.1 swings -2..2 rad/s in 1 s)
   double max_tilt = 0.5;                    ///< |roll|, |pitch| of the reference, rad
   double reanchor_position = 0.25;          ///< m, horizontal
   double reanchor_orientation = 0.6;        ///< rad
@@ -45,10 +47,11 @@ struct BodyReferenceState {
   Mat3 R = Mat3::Identity();      ///< body -> world
   Vec3 omega = Vec3::Zero();      ///< angular velocity
   Vec3 omega_dot = Vec3::Zero();  ///< angular acceleration
-  Vec3 v_body = Vec3::Zero();     ///< the limited command actually integrated (body frame)
-  Vec3 w_body = Vec3::Zero();
+  Vec3 v_body = Vec3::Zero();     ///< m/s, the limited linear command actually integrated, heading frame
+  Vec3 w_body = Vec3::Zero();  ///< rad/s, the limited angular command actually integrated, body frame of R
 };
 
+/// What the last update() did to the command.
 struct BodyReferenceFlags {
   bool command_clamped = false;   ///< a speed limit or the tilt limit cut the command
   bool accel_limited = false;     ///< the acceleration limit is ramping the command (normal operation)
@@ -56,9 +59,11 @@ struct BodyReferenceFlags {
   bool reanchored = false;        ///< the reference jumped to the measured state this tick
 };
 
+/// The desired body motion of eqs. 6-9, integrated on SE(3) from the operator's
+/// twist (file comment).
 class BodyReference {
  public:
-  explicit BodyReference(const BodyReferenceParams& p = BodyReferenceParams()) : p_(p) {}
+  explicit BodyReference(const BodyReferenceParams& p = BodyReferenceParams()) : p_(p) {}  ///< At the origin, level, at rest until reset().
 
   /// Start at the measured horizontal position and heading, level, at rest.
   void reset(const Vec3& p_meas, const Mat3& R_meas) {
@@ -129,11 +134,11 @@ class BodyReference {
     s_.omega_dot = s_.R * w_dot;
   }
 
-  const BodyReferenceState& state() const { return s_; }
-  const BodyReferenceFlags& flags() const { return flags_; }
-  const BodyReferenceParams& params() const { return p_; }
-  BodyReferenceParams& params() { return p_; }
-  double height() const { return p_.ground_height + p_.nominal_height; }
+  const BodyReferenceState& state() const { return s_; }  ///< the reference after the last update()
+  const BodyReferenceFlags& flags() const { return flags_; }  ///< the last update()'s flags
+  const BodyReferenceParams& params() const { return p_; }  ///< the limits
+  BodyReferenceParams& params() { return p_; }  ///< the limits; changes apply at the next update()
+  double height() const { return p_.ground_height + p_.nominal_height; }  ///< m, world z of the reference CoM: ground_height + nominal_height
 
  private:
   template <class T>

@@ -25,24 +25,26 @@ inline std::array<Vec3, 4> a1HipOffsets() {
           Vec3(-0.1805, -0.1308, 0.0)};
 }
 
+/// Gains and limits of the foothold rule, eq. 10 (units per field).
 template <int Legs>
 struct FootholdParams {
   std::array<Vec3, Legs> hip_offset{};  ///< l_i, body frame, from the CoM (z unused)
   double K = 0.03;                      ///< eq. 10 velocity-error gain, s
-  double ground_height = 0.0;           ///< world z of the flat ground
+  double ground_height = 0.0;  ///< m, world z of the flat ground
   double max_reach = 0.18;              ///< m, horizontal, around the hip projection
-  bool predict_touchdown = true;
+  bool predict_touchdown = true;  ///< move p_B and yaw along the reference to the expected touch-down (file comment)
 
   FootholdParams() {
     if constexpr (Legs == 4) hip_offset = a1HipOffsets();
   }
 };
 
+/// Landing points by eq. 10 (Raibert + capture-point term), world frame.
 template <int Legs>
 class FootholdPlanner {
  public:
-  using Params = FootholdParams<Legs>;
-  explicit FootholdPlanner(const Params& p = Params()) : p_(p) {}
+  using Params = FootholdParams<Legs>;  ///< settings
+  explicit FootholdPlanner(const Params& p = Params()) : p_(p) {}  ///< With the given settings.
 
   /// Landing point of `leg` (world).
   ///  p_com, v_com, yaw, yaw_rate: measured; v_des, yaw_rate_des: the body
@@ -72,8 +74,8 @@ class FootholdPlanner {
     return out;
   }
 
-  const Params& params() const { return p_; }
-  Params& params() { return p_; }
+  const Params& params() const { return p_; }  ///< settings
+  Params& params() { return p_; }  ///< settings; changes apply at the next plan()
 
  private:
   Params p_;

@@ -39,14 +39,18 @@
 
 namespace quadctl::planner {
 
+/// The gait set of the paper's Sect. 4.3: Stand (all feet down), StaticWalk (one
+/// leg at a time), TrotWalk (diagonal pairs, D = 0.6), Trot (D = 0.5), TrotRun
+/// (D = 0.4, flight phases). Indexes GaitSchedulerParams::gaits.
 enum class GaitType : int { Stand = 0, StaticWalk = 1, TrotWalk = 2, Trot = 3, TrotRun = 4 };
-inline constexpr int kGaitCount = 5;
+inline constexpr int kGaitCount = 5;  ///< number of GaitType enumerators
 
 /// True for the enumerators of GaitType (a value cast from an integer may be none).
 constexpr bool isGaitType(GaitType g) {
   return static_cast<int>(g) >= 0 && static_cast<int>(g) < kGaitCount;
 }
 
+/// Name of a gait for logs ("unknown" for a value that is no enumerator).
 inline const char* gaitName(GaitType g) {
   switch (g) {
     case GaitType::Stand: return "stand";
@@ -58,26 +62,28 @@ inline const char* gaitName(GaitType g) {
   return "unknown";
 }
 
+/// x modulo 1, in [0, 1) (gait clock and phase arithmetic).
 inline double wrap01(double x) {
   x -= std::floor(x);
   return x >= 1.0 ? 0.0 : x;  // floor rounding can leave exactly 1
 }
 
+/// One periodic gait: period, duty factor and per-leg lift-off phase.
 template <int Legs>
 struct Gait {
   static_assert(Legs >= 1, "a gait needs legs");
-  GaitType type = GaitType::Stand;
+  GaitType type = GaitType::Stand;  ///< which gait this is (its index in GaitSchedulerParams::gaits)
   double period = 0.5;                ///< s
   double duty = 1.0;                  ///< stance fraction of the period, (0, 1]; 1 = never lifts
   std::array<double, Legs> offset{};  ///< lift-off phase of each leg in the gait clock, [0, 1)
   int min_stance_legs = Legs;         ///< lift-off guard (matters during transitions)
 
-  double stanceDuration() const { return duty * period; }
-  double swingDuration() const { return (1.0 - duty) * period; }
-  bool moving() const { return duty < 1.0; }
+  double stanceDuration() const { return duty * period; }  ///< s, T_st = duty * period
+  double swingDuration() const { return (1.0 - duty) * period; }  ///< s, T_sw = (1 - duty) * period
+  bool moving() const { return duty < 1.0; }  ///< duty < 1: some leg lifts
   /// Reference cycle of `leg` at gait clock theta: [0, 1-D) swing, [1-D, 1) stance.
   double legCycle(int leg, double theta) const { return wrap01(theta - offset[leg]); }
-  bool inStance(int leg, double theta) const { return !moving() || legCycle(leg, theta) >= 1.0 - duty; }
+  bool inStance(int leg, double theta) const { return !moving() || legCycle(leg, theta) >= 1.0 - duty; }  ///< leg is in its reference stance at gait clock theta (in [0, 1))
 };
 
 // ---- presets for any even leg count (values for the A1) ----
@@ -155,7 +161,7 @@ Gait<Legs> tripod() { return trot<Legs>(); }
 
 /// One leg's schedule after GaitScheduler::update().
 struct LegSchedule {
-  bool stance = true;
+  bool stance = true;  ///< the foot is (planned) down
   double phase = 0.0;           ///< [0, 1) within the current stance or swing
   double elapsed = 0.0;         ///< s since the current stance/swing began
   double time_left = std::numeric_limits<double>::infinity();  ///< s; +inf in a stance that never ends (stand)
@@ -165,6 +171,7 @@ struct LegSchedule {
   bool touched_down = false;    ///< this update ended a swing
 };
 
+/// The gait table and the speed-based selection rules of GaitScheduler (file comment).
 template <int Legs>
 struct GaitSchedulerParams {
   /// Indexed by GaitType (gaits[k].type == GaitType(k)); the defaults are
@@ -175,7 +182,7 @@ struct GaitSchedulerParams {
   /// go up from gait k to k+1 above up_speed[k], down below down_speed[k].
   /// Boundaries at 0.15 / 0.45 / 0.9 m/s with a +-0.03 m/s hysteresis band.
   std::array<double, 3> up_speed{0.18, 0.48, 0.93};
-  std::array<double, 3> down_speed{0.12, 0.42, 0.87};
+  std::array<double, 3> down_speed{0.12, 0.42, 0.87};  ///< m/s, go down from gait k+1 to k below down_speed[k]
   double start_speed = 0.05;   ///< stand -> moving above this
   double stop_speed = 0.02;    ///< moving -> stand after `stop_delay` s below this
   double stop_delay = 0.5;     ///< s
@@ -211,12 +218,14 @@ struct GaitSchedulerParams {
   }
 };
 
+/// Per-leg stance / swing schedule with speed-based gait selection and safe
+/// transitions (file comment). Heap-free, never throws.
 template <int Legs>
 class GaitScheduler {
  public:
-  using Params = GaitSchedulerParams<Legs>;
+  using Params = GaitSchedulerParams<Legs>;  ///< settings
 
-  explicit GaitScheduler(const Params& p = Params()) : p_(p) { reset(); }
+  explicit GaitScheduler(const Params& p = Params()) : p_(p) { reset(); }  ///< All feet down in Stand.
 
   /// All feet down, gait `g` (its clock set so the first lift-off is due now).
   void reset(GaitType g = GaitType::Stand) {
@@ -289,13 +298,14 @@ class GaitScheduler {
     refreshOutputs();
   }
 
-  const LegSchedule& leg(int i) const { return legs_[i]; }
-  const std::array<LegSchedule, Legs>& legs() const { return legs_; }
-  GaitType gait() const { return gait_; }
-  const Gait<Legs>& activeGait() const { return p_.gaits[static_cast<int>(gait_)]; }
-  double gaitClock() const { return theta_; }
+  const LegSchedule& leg(int i) const { return legs_[i]; }  ///< schedule of leg i after the last update()
+  const std::array<LegSchedule, Legs>& legs() const { return legs_; }  ///< every leg's schedule
+  GaitType gait() const { return gait_; }  ///< the gait in effect (a requested switch may still wait for feet to land)
+  const Gait<Legs>& activeGait() const { return p_.gaits[static_cast<int>(gait_)]; }  ///< parameters of gait()
+  double gaitClock() const { return theta_; }  ///< gait clock theta in [0, 1), advanced by dt / period in a moving gait
   bool switched() const { return switched_; }  ///< the gait changed in the last update
   bool forcedRejected() const { return forced_rejected_; }  ///< the last update's forced gait was invalid
+  /// Legs currently in stance.
   int stanceCount() const {
     int n = 0;
     for (const auto& l : legs_) n += l.stance ? 1 : 0;
@@ -307,7 +317,7 @@ class GaitScheduler {
     const Gait<Legs>& G = activeGait();
     return G.moving() ? G.stanceDuration() : p_.gaits[static_cast<int>(last_moving_)].stanceDuration();
   }
-  const Params& params() const { return p_; }
+  const Params& params() const { return p_; }  ///< settings
 
  private:
   GaitType select(double dt, double v) {

@@ -21,6 +21,7 @@
 
 namespace quadctl::planner {
 
+/// How the simulated body departs from the planner's commands (file comment).
 template <int Legs>
 struct SrbImperfections {
   double force_time_constant = 0.0;  ///< s, lag of applied behind commanded force (0: none)
@@ -28,14 +29,18 @@ struct SrbImperfections {
   SrbImperfections() { force_gain.fill(1.0); }
 };
 
+/// Single-rigid-body plant (eq. 5) for closed-loop planner tests; world frame
+/// unless noted. Not part of the control tick.
 template <int Legs>
 class SrbSimulator {
  public:
+  /// Body mass and inertia (body frame), gravity (m/s^2, world) and the number of
+  /// integration substeps per step() (at least 1).
   explicit SrbSimulator(const SrbInertia& body = SrbInertia::table1(), const Vec3& gravity = Vec3(0.0, 0.0, -9.81),
                         int substeps = 4)
       : body_(body), g_(gravity), substeps_(substeps < 1 ? 1 : substeps) {}
 
-  void setImperfections(const SrbImperfections<Legs>& imp) { imp_ = imp; }
+  void setImperfections(const SrbImperfections<Legs>& imp) { imp_ = imp; }  ///< force lag and gain errors from the next step() on
 
   /// Body at rest at (p, R), all feet in stance at `feet`.
   void reset(const Vec3& p, const Mat3& R, const std::array<Vec3, Legs>& feet) {
@@ -86,6 +91,7 @@ class SrbSimulator {
   /// Constant external force on the CoM (world), e.g. a push.
   void setExternalForce(const Vec3& f) { ext_force_ = f; }
 
+  /// The state as the planner measures it (CoM = the body's origin, omega world).
   MeasuredState<Legs> measured() const {
     MeasuredState<Legs> m;
     m.com_pos = p_;
@@ -96,12 +102,12 @@ class SrbSimulator {
     return m;
   }
 
-  const Vec3& position() const { return p_; }
-  const Vec3& velocity() const { return v_; }
-  const Mat3& rotation() const { return R_; }
-  Vec3 omegaWorld() const { return R_ * wB_; }
-  const std::array<Vec3, Legs>& feet() const { return feet_; }
-  double time() const { return t_; }
+  const Vec3& position() const { return p_; }  ///< m, CoM position, world
+  const Vec3& velocity() const { return v_; }  ///< m/s, CoM velocity, world
+  const Mat3& rotation() const { return R_; }  ///< body -> world
+  Vec3 omegaWorld() const { return R_ * wB_; }  ///< rad/s, angular velocity, world
+  const std::array<Vec3, Legs>& feet() const { return feet_; }  ///< m, foot points, world
+  double time() const { return t_; }  ///< s, simulated time since reset()
 
  private:
   SrbInertia body_;

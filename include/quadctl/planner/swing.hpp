@@ -16,15 +16,16 @@
 
 namespace quadctl::planner {
 
+/// A swing-foot reference sample, world frame.
 struct SwingSample {
-  Vec3 pos = Vec3::Zero();
-  Vec3 vel = Vec3::Zero();
-  Vec3 acc = Vec3::Zero();
+  Vec3 pos = Vec3::Zero();  ///< m, foot position
+  Vec3 vel = Vec3::Zero();  ///< m/s, foot velocity
+  Vec3 acc = Vec3::Zero();  ///< m/s^2, foot acceleration (feed-forward)
 };
 
-inline double bezier(double s) { return s * s * (3.0 - 2.0 * s); }  // eq. 11
-inline double bezierD(double s) { return 6.0 * s * (1.0 - s); }      // eq. 12
-inline double bezierDD(double s) { return 6.0 - 12.0 * s; }
+inline double bezier(double s) { return s * s * (3.0 - 2.0 * s); }  ///< B(s) = 3 s^2 - 2 s^3, eq. 11
+inline double bezierD(double s) { return 6.0 * s * (1.0 - s); }  ///< dB/ds, eq. 12
+inline double bezierDD(double s) { return 6.0 - 12.0 * s; }  ///< d^2B/ds^2 (not in the paper)
 
 /// Swing reference at phase phi in [0, 1] (clamped) of a swing of duration
 /// T_sw > 0 from p_s (recorded at lift-off) to p_e with clearance h_f.
