@@ -93,7 +93,9 @@ inline const char* toString(ContactEvent e) {
 /// ContactEstimator's result for one foot.
 struct ContactLegEstimate {
   double probability = 1.0;  ///< fused
+  ///@{
   double p_phase = 1.0, p_force = 1.0, p_height = 1.0, p_speed = 1.0;  ///< per-source contact probabilities (file comment), each in [0, 1]
+  ///@}
   bool contact = true;       ///< the decision (what the state estimator and the WBC use)
   ContactEvent event = ContactEvent::None;  ///< this tick's event
   double late_time = 0.0;    ///< s since the planned touch-down without contact

@@ -38,7 +38,9 @@ struct Problem {
   BoundedMatrix<detail::cap(MEqMax), NMax> A;  ///< meq x n equality matrix (A x = b); capacity = MEqMax for MEqMax >= 2
   BoundedVector<detail::cap(MEqMax)> b;  ///< meq, equality right-hand side
   BoundedMatrix<detail::cap(MInMax), NMax> C;  ///< min x n inequality matrix (l <= C x <= u); capacity = MInMax for MInMax >= 2
+  ///@{
   BoundedVector<detail::cap(MInMax)> l, u;  ///< min, lower and upper bounds (-inf / +inf: that side is open)
+  ///@}
 
   Problem() { resize(0, 0, 0); }  ///< Empty (n = meq = min = 0).
   Problem(int n, int meq, int min) { resize(n, meq, min); }  ///< Sized and zeroed as by resize().

@@ -14,16 +14,18 @@
 
 namespace quadctl::wbc {
 
+/// The stance feet of one tick and their force columns in z (file comment).
 template <int Legs>
 struct ContactSet {
-  std::array<bool, Legs> stance{};
+  std::array<bool, Legs> stance{};  ///< per leg: in stance (has force variables)
   std::array<int, Legs> legs{};     ///< stance legs in order, first `count` used
   std::array<int, Legs> slot{};     ///< index into legs[] of a stance leg, -1 for swing
-  int count = 0;
+  int count = 0;  ///< nc, number of stance legs
 
   ContactSet() { set(std::array<bool, Legs>{}); }
-  explicit ContactSet(const std::array<bool, Legs>& s) { set(s); }
+  explicit ContactSet(const std::array<bool, Legs>& s) { set(s); }  ///< From per-leg stance flags.
 
+  /// Re-derive legs, slot and count from per-leg stance flags.
   void set(const std::array<bool, Legs>& s) {
     stance = s;
     count = 0;

@@ -49,6 +49,8 @@
 
 namespace quadctl::wbc {
 
+/// Rank, orthonormal null-space basis and minimum-norm solution of one
+/// priority level's rows B (file comment). Never allocates.
 template <int RowsMax, int ColsMax>
 class NullSpaceDecomposition {
  public:
@@ -72,10 +74,10 @@ class NullSpaceDecomposition {
     rank_ = wide_.rank();
   }
 
-  int rows() const { return m_; }
-  int cols() const { return r_; }
-  int rank() const { return rank_; }
-  int nullity() const { return r_ - rank_; }
+  int rows() const { return m_; }  ///< m, rows of B
+  int cols() const { return r_; }  ///< r, columns of B (free directions left by the higher levels)
+  int rank() const { return rank_; }  ///< numerical rank of B
+  int nullity() const { return r_ - rank_; }  ///< r - rank: directions left for the lower levels
 
   /// Z_out = Z * N with N an orthonormal basis of null(B): the basis of the
   /// free directions after this level (n x (r - rank)). Z: n x r with

@@ -20,10 +20,12 @@
 
 namespace quadctl::wbc {
 
+/// Householder QR with column pivoting, stopped at the numerical rank, on
+/// bounded storage (file comment). Never allocates.
 template <int MaxRows, int MaxCols>
 class PivotedQR {
  public:
-  using Matrix = BoundedMatrix<MaxRows, MaxCols>;
+  using Matrix = BoundedMatrix<MaxRows, MaxCols>;  ///< bounded storage of the factorised matrix
 
   /// Factorises A (m x n) in place of an internal copy.
   template <class Derived>
@@ -38,12 +40,12 @@ class PivotedQR {
     factorize(tol_abs);
   }
 
-  int rows() const { return m_; }
-  int cols() const { return n_; }
-  int rank() const { return k_; }
+  int rows() const { return m_; }  ///< m of the factorised matrix
+  int cols() const { return n_; }  ///< n of the factorised matrix
+  int rank() const { return k_; }  ///< numerical rank k (pivots above tol_abs)
   /// R (upper triangle of the first rank() rows), Householder vectors below.
   const Matrix& matrixQR() const { return qr_; }
-  double R(int i, int j) const { return qr_(i, j); }
+  double R(int i, int j) const { return qr_(i, j); }  ///< entry (i, j) of R, i <= j < cols(), i < rank()
   /// Column j of A P is column perm(j) of A.
   int perm(int j) const { return perm_[j]; }
 

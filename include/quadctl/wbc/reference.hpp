@@ -9,19 +9,20 @@
 
 namespace quadctl::wbc {
 
+/// What the whole-body controller tracks in one tick; world frame, SI units.
 template <int Legs>
 struct WbcReference {
-  Vec3 com_pos = Vec3::Zero();    ///< desired CoM position
-  Vec3 com_vel = Vec3::Zero();
-  Vec3 com_acc = Vec3::Zero();    ///< feed-forward
+  Vec3 com_pos = Vec3::Zero();  ///< m, desired CoM position
+  Vec3 com_vel = Vec3::Zero();  ///< m/s, desired CoM velocity
+  Vec3 com_acc = Vec3::Zero();  ///< m/s^2, CoM acceleration feed-forward (eq. 43)
   Mat3 R = Mat3::Identity();      ///< desired base orientation (base -> world)
-  Vec3 omega = Vec3::Zero();      ///< desired base angular velocity
-  Vec3 omega_dot = Vec3::Zero();  ///< feed-forward
+  Vec3 omega = Vec3::Zero();  ///< rad/s, desired base angular velocity, world (like v's omega)
+  Vec3 omega_dot = Vec3::Zero();  ///< rad/s^2, angular acceleration feed-forward (eq. 46)
   std::array<bool, Legs> stance{};      ///< feet in contact: they get force variables and eq. 38
-  std::array<Vec3, Legs> foot_pos{};    ///< swing feet references (ignored for stance feet)
-  std::array<Vec3, Legs> foot_vel{};
-  std::array<Vec3, Legs> foot_acc{};
-  std::array<Vec3, Legs> force{};       ///< desired contact force on the robot (eq. 40); stance feet only
+  std::array<Vec3, Legs> foot_pos{};  ///< m, swing feet references (ignored for stance feet)
+  std::array<Vec3, Legs> foot_vel{};  ///< m/s, swing feet velocity references
+  std::array<Vec3, Legs> foot_acc{};  ///< m/s^2, swing feet acceleration feed-forward (eq. 43)
+  std::array<Vec3, Legs> force{};  ///< N, desired contact force of the ground on the robot (eq. 40); stance feet only
 };
 
 }  // namespace quadctl::wbc

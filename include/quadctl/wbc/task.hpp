@@ -26,24 +26,29 @@
 
 namespace quadctl::wbc {
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();  ///< an open side of an inequality row
 
+/// Rows A z = b and lower <= C z <= upper of one task on z = [vdot; lambda]
+/// (eq. 34; file comment). Units of a row are its task's: accelerations
+/// (m/s^2, rad/s^2), forces (N) or torques (N m).
 template <int NZ, int EqMax, int InMax>
 struct Task {
-  static constexpr int kNZ = NZ;
-  static constexpr int kEqMax = EqMax;
-  static constexpr int kInMax = InMax;
+  static constexpr int kNZ = NZ;  ///< most columns (nv + 3 Legs)
+  static constexpr int kEqMax = EqMax;  ///< most equality rows
+  static constexpr int kInMax = InMax;  ///< most inequality rows
 
-  const char* name = "";
+  const char* name = "";  ///< for reports and logs
   int priority = 0;     ///< 0 is the highest; < 0 disables the task
   double weight = 1.0;  ///< row scale within the priority (> 0, finite)
 
-  BoundedMatrix<EqMax, NZ> A;
-  BoundedVector<EqMax> b;
-  BoundedMatrix<InMax, NZ> C;
-  BoundedVector<InMax> lower, upper;
+  BoundedMatrix<EqMax, NZ> A;  ///< equality rows (rowsEq() x cols())
+  BoundedVector<EqMax> b;  ///< equality targets
+  BoundedMatrix<InMax, NZ> C;  ///< inequality rows (rowsIn() x cols())
+  ///@{
+  BoundedVector<InMax> lower, upper;  ///< inequality bounds (-kInf / +kInf: open)
+  ///@}
 
-  Task() { resize(0, 0, 0); }
+  Task() { resize(0, 0, 0); }  ///< No rows.
 
   /// n columns, meq equality rows, min inequality rows; everything zeroed,
   /// inequality rows inactive (lower = -inf, upper = +inf).
@@ -55,11 +60,12 @@ struct Task {
     upper.setConstant(min, kInf);
   }
 
-  int cols() const { return static_cast<int>(A.cols()); }
-  int rowsEq() const { return static_cast<int>(b.size()); }
-  int rowsIn() const { return static_cast<int>(lower.size()); }
+  int cols() const { return static_cast<int>(A.cols()); }  ///< n, columns (= variables of z)
+  int rowsEq() const { return static_cast<int>(b.size()); }  ///< equality rows in use
+  int rowsIn() const { return static_cast<int>(lower.size()); }  ///< inequality rows in use
   // A non-finite weight (a bad live setting) turns the task off rather than
   // poisoning the stacked rows with NaN.
+  /// Priority >= 0, a positive finite weight and at least one row.
   bool enabled() const {
     return priority >= 0 && weight > 0.0 && std::isfinite(weight) && (rowsEq() > 0 || rowsIn() > 0);
   }

@@ -30,14 +30,16 @@
 
 namespace quadctl::wbc {
 
+/// What a task's fill() reads in one tick (file comment); all by reference,
+/// valid during the call only.
 template <class ModelT>
 struct TaskContext {
-  const ModelT& model;
+  const ModelT& model;  ///< the robot
   const Data<ModelT>& data;  ///< computeAllTerms(model, data, q, v) done
-  const typename ModelT::ConfigVector& q;
-  const typename ModelT::TangentVector& v;
-  const WbcReference<ModelT::kLegs>& ref;
-  const ContactSet<ModelT::kLegs>& contacts;
+  const typename ModelT::ConfigVector& q;  ///< measured q = [p world, quat xyzw, joints]
+  const typename ModelT::TangentVector& v;  ///< measured v = [v world, omega world, qd]
+  const WbcReference<ModelT::kLegs>& ref;  ///< this tick's reference (world frame)
+  const ContactSet<ModelT::kLegs>& contacts;  ///< stance feet and their force columns in z
   const WbcConfig<ModelT::nj>& config;  ///< gains and limits of the paper's tasks
   int n;                                ///< columns of z: nv + 3 * contacts.count
 };

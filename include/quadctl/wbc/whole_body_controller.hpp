@@ -38,10 +38,12 @@ namespace quadctl::wbc {
 
 /// Per-task outcome of a solve.
 struct TaskReport {
-  const char* name = "";
+  const char* name = "";       ///< the task type's kName
   bool active = false;         ///< enabled and had rows this tick
-  int priority = -1;
-  int rows_eq = 0, rows_in = 0;
+  int priority = -1;           ///< its priority in the last solve (-1: off)
+  ///@{
+  int rows_eq = 0, rows_in = 0;  ///< equality and inequality rows it wrote
+  ///@}
   double eq_residual = 0.0;    ///< |A z - b|_2, unweighted
   double in_violation = 0.0;   ///< max row violation, unweighted
 };
@@ -49,89 +51,97 @@ struct TaskReport {
 /// Everything about the last solve (WholeBodyController::report()).
 template <int NumTasks>
 struct WbcReport {
-  WbcMode mode = WbcMode::Hierarchical;
-  int num_variables = 0;
-  int num_contacts = 0;
+  WbcMode mode = WbcMode::Hierarchical;  ///< solver used
+  int num_variables = 0;                 ///< n = nv + 3 nc, columns of z
+  int num_contacts = 0;                  ///< nc, stance feet
   HierarchyReport<NumTasks> solver;            ///< per-level status, iterations, ranks, objectives
   std::array<TaskReport, NumTasks> tasks{};    ///< TaskId order, then the extra tasks
-  bool success = false;
+  bool success = false;                        ///< as WbcSummary::success
 };
 
 /// The part of a solve's outcome a tick logs (Controller diagnostics): a
 /// few numbers, not the per-level and per-task arrays.
 struct WbcSummary {
-  WbcMode mode = WbcMode::Hierarchical;
-  bool success = false;
-  int num_variables = 0;
-  int num_contacts = 0;
-  int num_levels = 0;
-  int qp_solves = 0;
-  int qp_iterations = 0;
-  int backtracks = 0;
-  int failed_level = -1;
-  qp::Status failure_status = qp::Status::Optimal;
+  WbcMode mode = WbcMode::Hierarchical;  ///< solver used
+  bool success = false;       ///< as Solution::success
+  int num_variables = 0;      ///< n = nv + 3 nc, columns of z
+  int num_contacts = 0;       ///< nc, stance feet
+  int num_levels = 0;         ///< priority levels solved (hierarchy.hpp)
+  int qp_solves = 0;          ///< QPs solved over all levels
+  int qp_iterations = 0;      ///< active-set changes summed over all QPs
+  int backtracks = 0;         ///< tentative levels re-solved as QPs (hierarchy.hpp)
+  int failed_level = -1;      ///< first level that failed, -1: none
+  qp::Status failure_status = qp::Status::Optimal;  ///< why it failed (InvalidInput: a task overran its declared rows)
   bool hard_relaxed = false;  ///< the highest level needed the slacks of eq. 48 (QpSlack)
 };
 
+/// The whole-body controller of the paper's Sect. 3: the tasks (the paper's
+/// nine, then Extra...) on z = [vdot; lambda_stance], solved as a strict
+/// hierarchy or one weighted QP, and the joint torques of eq. 32. Heap-free.
 template <class ModelT, class... Extra>
 class WholeBodyController {
  public:
-  using Dims = WbcDims<ModelT, Extra...>;
-  static constexpr int kLegs = ModelT::kLegs;
-  static constexpr int nv = ModelT::nv;
-  static constexpr int nj = ModelT::nj;
-  static constexpr int kNZ = Dims::kNZ;
-  static constexpr int kNumTasks = Dims::kNumTasks;
-  static constexpr int kNumExtra = Dims::kNumExtra;
-  using TaskT = typename Dims::TaskT;
-  using TaskTypes = typename Dims::Tasks;
-  using Config = WbcConfig<nj>;
-  using ZVector = BoundedVector<kNZ>;
-  using JointVector = typename ModelT::JointVector;
-  using TangentVector = typename ModelT::TangentVector;
-  using ConfigVector = typename ModelT::ConfigVector;
+  using Dims = WbcDims<ModelT, Extra...>;  ///< storage bounds from the task types
+  static constexpr int kLegs = ModelT::kLegs;  ///< legs
+  static constexpr int nv = ModelT::nv;  ///< velocity dimension
+  static constexpr int nj = ModelT::nj;  ///< joints
+  static constexpr int kNZ = Dims::kNZ;  ///< most columns of z (all feet in stance)
+  static constexpr int kNumTasks = Dims::kNumTasks;  ///< task types, built-in and extra
+  static constexpr int kNumExtra = Dims::kNumExtra;  ///< extra (user) task types
+  using TaskT = typename Dims::TaskT;  ///< rows of one task
+  using TaskTypes = typename Dims::Tasks;  ///< std::tuple of the task types
+  using Config = WbcConfig<nj>;  ///< gains, limits, priorities, mode
+  using ZVector = BoundedVector<kNZ>;  ///< z = [vdot; lambda_stance] (eq. 33)
+  using JointVector = typename ModelT::JointVector;  ///< per joint
+  using TangentVector = typename ModelT::TangentVector;  ///< layout of v (world-frame base)
+  using ConfigVector = typename ModelT::ConfigVector;  ///< layout of q
+  /// The strict-hierarchy solver (eqs. 48-58).
   using Hierarchy = HierarchicalSolver<kNZ, Dims::kTaskEqMax, Dims::kTaskInMax, kNumTasks, Dims::kLevelEqMax,
                                        Dims::kInTotalMax>;
+  /// The weighted solver (one QP).
   using Weighted =
       WeightedSolver<kNZ, Dims::kTaskEqMax, Dims::kTaskInMax, kNumTasks, Dims::kLevelEqMax, Dims::kInTotalMax>;
-  using Reference = WbcReference<kLegs>;
-  using Report = WbcReport<kNumTasks>;
+  using Reference = WbcReference<kLegs>;  ///< what is tracked (world frame)
+  using Report = WbcReport<kNumTasks>;  ///< full report of a solve
 
+  /// The result of solve().
   struct Solution {
-    bool success = false;
-    ContactSet<kLegs> contacts;
+    bool success = false;         ///< the tasks fitted their rows, the solver succeeded, z and tau are finite
+    ContactSet<kLegs> contacts;   ///< the stance feet of this solve (ref.stance)
     ZVector z;                                    ///< [vdot; lambda_stance]
-    TangentVector vdot = TangentVector::Zero();
-    std::array<Vec3, kLegs> force{};              ///< on the robot at each foot, world; zero in swing
-    JointVector tau = JointVector::Zero();        ///< eq. 32
+    TangentVector vdot = TangentVector::Zero();   ///< vdot* (layout of v: base m/s^2, rad/s^2 world; joints rad/s^2)
+    std::array<Vec3, kLegs> force{};              ///< N, ground force on the robot at each foot, world; zero in swing
+    JointVector tau = JointVector::Zero();        ///< N m, joint torques tau* of eq. 32
   };
 
+  /// Copies the model; cfg may be changed later through config().
   explicit WholeBodyController(const ModelT& model, const Config& cfg = Config()) : model_(model), cfg_(cfg) {
     names(std::make_index_sequence<kNumTasks>{});
   }
 
-  Config& config() { return cfg_; }
-  const Config& config() const { return cfg_; }
-  const ModelT& model() const { return model_; }
+  Config& config() { return cfg_; }  ///< settings; changes apply at the next solve
+  const Config& config() const { return cfg_; }  ///< settings
+  const ModelT& model() const { return model_; }  ///< the robot
 
   /// One solve. `data` must hold computeAllTerms(model, data, q, v).
   const Solution& solve(const Data<ModelT>& data, const ConfigVector& q, const TangentVector& v,
                         const Reference& ref) noexcept;
 
-  const Solution& solution() const { return sol_; }
+  const Solution& solution() const { return sol_; }  ///< the last solve's result
   /// The last solve in full, residuals included (computed here, not in the tick).
   Report report() const;
-  const WbcSummary& summary() const { return summary_; }
-  const TaskT& task(TaskId id) const { return tasks_[static_cast<int>(id)]; }
+  const WbcSummary& summary() const { return summary_; }  ///< the last solve in a few numbers
+  const TaskT& task(TaskId id) const { return tasks_[static_cast<int>(id)]; }  ///< rows of a built-in task, last solve
   /// Rows of task i (TaskId order, then the extra tasks) of the last solve.
   const TaskT& taskRows(int i) const { return tasks_[i]; }
-  const Hierarchy& hierarchy() const { return hierarchy_; }
+  const Hierarchy& hierarchy() const { return hierarchy_; }  ///< the strict-hierarchy solver (its report)
   /// The i-th extra task object (its parameters and state).
   template <int I>
   auto& extraTask() {
     static_assert(I >= 0 && I < kNumExtra, "no such extra task");
     return std::get<kTaskCount + I>(types_);
   }
+  /// The i-th extra task object, read-only.
   template <int I>
   const auto& extraTask() const {
     static_assert(I >= 0 && I < kNumExtra, "no such extra task");
