@@ -11,6 +11,7 @@
 
 namespace quadctl::control {
 
+/// Stages of a tick, the index of Diagnostics::stage_us.
 enum class Stage : int {
   Input = 0,     ///< validation, command limits
   RobotTerms,    ///< FK, M, h, Jacobians, CoM (computeAllTerms, one FK pass)
@@ -20,8 +21,9 @@ enum class Stage : int {
   Total,         ///< the whole tick
   Count
 };
-inline constexpr int kStageCount = static_cast<int>(Stage::Count);
+inline constexpr int kStageCount = static_cast<int>(Stage::Count);  ///< number of Stage values (Count excluded)
 
+/// Name of a stage for logs.
 inline const char* toString(Stage s) {
   switch (s) {
     case Stage::Input: return "input";
@@ -35,20 +37,22 @@ inline const char* toString(Stage s) {
   return "unknown";
 }
 
+/// What one Controller tick did (Controller::diagnostics()); frames and units
+/// per field.
 template <int Legs>
 struct Diagnostics {
   std::uint64_t tick = 0;  ///< ticks since construction
   double time = 0.0;       ///< input time of this tick
 
   // Safety.
-  SafetyMode mode = SafetyMode::Normal;
+  SafetyMode mode = SafetyMode::Normal;  ///< safety mode of this tick's output
   bool safe_mode = false;                     ///< mode != Normal
   SafetyReason reason = SafetyReason::None;   ///< the fault, or the most severe warning
-  const char* reason_text = "none";
+  const char* reason_text = "none";  ///< toString(reason), a static string
   int fault_ticks = 0;                        ///< consecutive fault ticks
-  bool command_clamped = false;
+  bool command_clamped = false;  ///< the command exceeded SafetyConfig's limits (or the body reference's) and was clamped
   bool command_rejected = false;              ///< non-finite command replaced by zero
-  bool quaternion_renormalised = false;
+  bool quaternion_renormalised = false;  ///< the state's quaternion was slightly non-unit and was normalised
   bool constraints_relaxed = false;           ///< priority-0 rows infeasible (eq. 48 slacks used)
   bool planner_reset = false;                 ///< the planner was (re-)anchored this tick
   DivergenceLevel divergence = DivergenceLevel::None;  ///< divergence_monitor.hpp
@@ -62,19 +66,19 @@ struct Diagnostics {
   std::array<bool, Legs> missing_contact{};   ///< planned stance foot without measured contact for too long
 
   // Timing, microseconds, indexed by Stage.
-  std::array<double, kStageCount> stage_us{};
+  std::array<double, kStageCount> stage_us{};  ///< us of wall time per Stage (steady_clock; for logs, not asserted)
 
   // Planner.
-  bool planner_ran = false;
-  planner::PlannerStatus planner;
-  planner::GaitType gait = planner::GaitType::Stand;
+  bool planner_ran = false;  ///< the planner was updated this tick (false: safe mode before it)
+  planner::PlannerStatus planner;  ///< the planner's status of this tick
+  planner::GaitType gait = planner::GaitType::Stand;  ///< the gait in effect
   std::array<bool, Legs> stance{};   ///< contact set the WBC used
 
   // Whole-body controller: the summary of its solve (status, levels, QPs);
   // the per-level and per-task details are Controller::wholeBodyController().report(),
   // computed on demand (not copied every tick).
-  bool wbc_ran = false;
-  wbc::WbcSummary wbc;
+  bool wbc_ran = false;  ///< the WBC solved this tick
+  wbc::WbcSummary wbc;  ///< the WBC solve in a few numbers
   double max_torque_ratio = 0.0;     ///< max |tau_ff| / tau_max
 };
 

@@ -23,6 +23,7 @@
 
 namespace quadctl::control {
 
+/// Bandwidth, compensation and limits of the DisturbanceObserver (units per field).
 struct DisturbanceObserverConfig {
   /// K, rad/s; 0 switches the observer off. 25 (a 40 ms time constant):
   /// fast against the 0.5-1 Hz body motions of walking and twisting, slow
@@ -31,12 +32,14 @@ struct DisturbanceObserverConfig {
   double gain = 1.0;                          ///< fraction of the estimate the planner compensates
   Vec3 max_force = Vec3(40.0, 40.0, 60.0);    ///< N, |r| limit per world axis
   Vec3 max_torque = Vec3(30.0, 30.0, 30.0);   ///< N m, |r| limit per world axis
-  bool enabled() const { return bandwidth > 0.0; }
+  bool enabled() const { return bandwidth > 0.0; }  ///< bandwidth > 0
 };
 
+/// First-order momentum observer of the base-wrench disturbance d (file comment):
+/// r = [force N; moment N m about the CoM], world frame. Heap-free.
 class DisturbanceObserver {
  public:
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< [linear; angular]: momentum (kg m/s; kg m^2/s about the CoM) or wrench (N; N m), world
 
   /// Restart at momentum h with a zero estimate (start-up, after a fault).
   void reset(const Vec6& h) {
@@ -44,8 +47,8 @@ class DisturbanceObserver {
     r_.setZero();
     started_ = true;
   }
-  void stop() { started_ = false; r_.setZero(); }
-  bool started() const { return started_; }
+  void stop() { started_ = false; r_.setZero(); }  ///< Off: zero estimate; the next update() restarts it.
+  bool started() const { return started_; }  ///< reset() (or a first update()) since the last stop()
 
   /// One tick: h the measured centroidal momentum now, u the model wrench of
   /// the forces commanded during the last tick. Returns the estimate r.
@@ -70,7 +73,7 @@ class DisturbanceObserver {
     if (limited) s_ = h - r_ / c.bandwidth;  // anti-windup: r = K (h - s) holds at the limit
     return r_;
   }
-  const Vec6& estimate() const { return r_; }
+  const Vec6& estimate() const { return r_; }  ///< r, [force N; moment N m about the CoM], world
 
  private:
   Vec6 s_ = Vec6::Zero();

@@ -22,8 +22,11 @@
 
 namespace quadctl::control {
 
+/// How far the robot has drifted from its reference: None, Warning, Stand
+/// (stand gait forced), Damping (a fault) -- the rules in the file comment.
 enum class DivergenceLevel : int { None = 0, Warning, Stand, Damping };
 
+/// Name of a level for logs.
 inline const char* toString(DivergenceLevel l) {
   switch (l) {
     case DivergenceLevel::None: return "none";
@@ -34,8 +37,9 @@ inline const char* toString(DivergenceLevel l) {
   return "unknown";
 }
 
+/// Thresholds of the DivergenceMonitor (file comment); part of SafetyConfig.
 struct DivergenceConfig {
-  bool enabled = true;
+  bool enabled = true;  ///< false: the level stays None
   double warn_orientation = 0.25;     ///< rad
   double warn_com = 0.10;             ///< m
   double stand_orientation = 0.40;    ///< rad
@@ -46,17 +50,20 @@ struct DivergenceConfig {
   double recover_time = 0.5;          ///< s below the warning thresholds to release Stand
 };
 
+/// Tracking-error watch that warns before a fall and escalates to the stand
+/// gait, then to damping (file comment). Heap-free, noexcept.
 template <int Legs>
 class DivergenceMonitor {
  public:
+  /// One tick's verdict.
   struct Status {
-    DivergenceLevel level = DivergenceLevel::None;
+    DivergenceLevel level = DivergenceLevel::None;  ///< the most severe level reached this tick
     double orientation_error = 0.0;  ///< rad
     double com_error = 0.0;          ///< m
     std::array<bool, Legs> missing_contact{};  ///< planned stance, no contact for too long
   };
 
-  void reset() { *this = DivergenceMonitor(); }
+  void reset() { *this = DivergenceMonitor(); }  ///< Forget every timer and the stand latch.
 
   /// One tick; dt in s. Returns the level for this tick.
   const Status& update(const DivergenceConfig& c, double e_R, double e_c, const std::array<bool, Legs>& planned_stance,
@@ -86,7 +93,7 @@ class DivergenceMonitor {
     return st_;
   }
 
-  const Status& status() const { return st_; }
+  const Status& status() const { return st_; }  ///< the last update()'s verdict
   /// The stand gait is forced (level Stand, or Damping after it).
   bool standing() const { return standing_; }
 

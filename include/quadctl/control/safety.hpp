@@ -20,8 +20,9 @@
 
 namespace quadctl::control {
 
+/// Why a tick is a fault or carries a warning (isFault() tells which).
 enum class SafetyReason : int {
-  None = 0,
+  None = 0,  ///< nothing to report
   StateNotFinite,      ///< NaN/Inf in q, v or time
   QuaternionNotUnit,   ///< | |quat| - 1 | > quaternion_tolerance
   BaseTiltExceeded,    ///< the base is tilted more than max_tilt (fallen)
@@ -36,6 +37,7 @@ enum class SafetyReason : int {
   Diverged,            ///< orientation error beyond DivergenceConfig::damping_orientation
 };
 
+/// Description of a reason for logs.
 inline const char* toString(SafetyReason r) {
   switch (r) {
     case SafetyReason::None: return "none";
@@ -55,18 +57,21 @@ inline const char* toString(SafetyReason r) {
   return "unknown";
 }
 
+/// True for the reasons that put the Controller in safe mode (the rest are warnings).
 inline bool isFault(SafetyReason r) {
   return r == SafetyReason::StateNotFinite || r == SafetyReason::QuaternionNotUnit ||
          r == SafetyReason::BaseTiltExceeded || r == SafetyReason::WbcFailed || r == SafetyReason::OutputNotFinite ||
          r == SafetyReason::ConfigInvalid || r == SafetyReason::Diverged;
 }
 
+/// What the Controller's output is this tick.
 enum class SafetyMode : int {
   Normal = 0,  ///< the WBC's command
   HoldLast,    ///< fault: the last valid command, repeated
   Damping,     ///< fault for longer than hold_ticks (or no valid command yet)
 };
 
+/// Name of a mode for logs.
 inline const char* toString(SafetyMode m) {
   switch (m) {
     case SafetyMode::Normal: return "normal";
@@ -76,25 +81,28 @@ inline const char* toString(SafetyMode m) {
   return "unknown";
 }
 
+/// Feed-forward of the damping command: Zero, or LegGravity (each leg's gravity
+/// torque at the measured state).
 enum class DampingTorque : int { Zero = 0, LegGravity };
 
+/// Safe-mode timing, fault thresholds and command limits (file comment).
 struct SafetyConfig {
   int hold_ticks = 10;                ///< fault ticks served by the last valid command (20 ms at 500 Hz)
   int recovery_ticks = 5;             ///< good ticks needed to leave Damping
   double quaternion_tolerance = 1e-3; ///< larger deviations are a fault; smaller ones are renormalised
   double max_tilt = 1.3;              ///< rad, angle of the base z axis from vertical
   DampingTorque damping_torque = DampingTorque::LegGravity;  ///< with a valid state; else zero
-  Vec3 max_lin_cmd = Vec3(1.5, 0.6, 0.0);  ///< |v_cmd| per body axis, m/s (z ignored)
-  Vec3 max_ang_cmd = Vec3(2.5, 2.5, 2.5);  ///< |w_cmd| per body axis, rad/s
+  Vec3 max_lin_cmd = Vec3(1.5, 0.6, 0.0);  ///< m/s, limit of the linear command per axis (x forward, y left, heading frame; z ignored)
+  Vec3 max_ang_cmd = Vec3(2.5, 2.5, 2.5);  ///< rad/s, limit of the angular command per body axis
   DivergenceConfig divergence;             ///< divergence_monitor.hpp
 };
 
 /// The state machine; one call per tick.
 class SafetySupervisor {
  public:
-  explicit SafetySupervisor(const SafetyConfig& c = SafetyConfig()) : cfg_(c) {}
-  SafetyConfig& config() { return cfg_; }
-  const SafetyConfig& config() const { return cfg_; }
+  explicit SafetySupervisor(const SafetyConfig& c = SafetyConfig()) : cfg_(c) {}  ///< Normal, no fault counted.
+  SafetyConfig& config() { return cfg_; }  ///< settings (hold_ticks, recovery_ticks apply at the next call)
+  const SafetyConfig& config() const { return cfg_; }  ///< settings
 
   /// A fault tick: returns the mode to serve it with.
   SafetyMode onFault(bool have_last_valid) {
@@ -117,9 +125,9 @@ class SafetySupervisor {
     mode_ = SafetyMode::Normal;
     return mode_;
   }
-  SafetyMode mode() const { return mode_; }
-  int faultTicks() const { return faults_; }
-  void reset() {
+  SafetyMode mode() const { return mode_; }  ///< the mode of the last call
+  int faultTicks() const { return faults_; }  ///< consecutive fault ticks so far
+  void reset() {  ///< Back to Normal, counters cleared.
     mode_ = SafetyMode::Normal;
     faults_ = 0;
     good_ = 0;

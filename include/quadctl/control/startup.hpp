@@ -30,9 +30,10 @@
 
 namespace quadctl::control {
 
+/// Timing, gains and the lying posture of the start-up / shutdown transitions.
 template <int JointsPerLeg>
 struct StartupConfig {
-  using LegVec = Eigen::Matrix<double, JointsPerLeg, 1>;
+  using LegVec = Eigen::Matrix<double, JointsPerLeg, 1>;  ///< one leg's joints (rad)
   double ramp_time = 0.4;    ///< s, gain ramp (start of stand-up, end of lie-down)
   double move_time = 1.2;    ///< s, posture interpolation
   double hold_time = 0.3;    ///< s, hold at the nominal posture before the hand-over
@@ -67,14 +68,16 @@ typename ModelT::JointVector standingTorque(const ModelT& model, const typename 
   return tau;
 }
 
+/// Stand-up or lie-down with ramped gains and a quintic posture path (file
+/// comment): the torque starts and ends smoothly. Heap-free.
 template <class ModelT>
 class PostureTransition {
  public:
-  static constexpr int nj = ModelT::nj;
-  static constexpr int J = ModelT::kJointsPerLeg;
-  using JointVector = typename ModelT::JointVector;
-  using Config = StartupConfig<J>;
-  enum class Kind : int { StandUp = 0, LieDown };
+  static constexpr int nj = ModelT::nj;  ///< joints
+  static constexpr int J = ModelT::kJointsPerLeg;  ///< joints per leg
+  using JointVector = typename ModelT::JointVector;  ///< per joint
+  using Config = StartupConfig<J>;  ///< timing and gains
+  enum class Kind : int { StandUp = 0, LieDown };  ///< StandUp: gains up, then move; LieDown: move, then gains down
 
   /// Starts a transition at the measured joints q_start.
   void begin(Kind kind, const JointVector& q_start, const JointVector& q_goal, const JointVector& tau_start,
@@ -119,9 +122,9 @@ class PostureTransition {
     return true;
   }
 
-  bool active() const { return active_; }
-  double elapsed() const { return t_; }
-  Kind kind() const { return kind_; }
+  bool active() const { return active_; }  ///< a transition is running
+  double elapsed() const { return t_; }  ///< s since begin()
+  Kind kind() const { return kind_; }  ///< the running (or last) transition
 
  private:
   Kind kind_ = Kind::StandUp;

@@ -19,6 +19,7 @@
 
 namespace quadctl::control {
 
+/// Watchdog timeout and plausibility ranges of the low-level state (file comment).
 struct GuardConfig {
   double stale_timeout = 0.02;   ///< s without a new state -> stale (10 ticks at 500 Hz)
   double q_margin = 0.1;         ///< rad beyond [q_min, q_max]
@@ -30,8 +31,9 @@ struct GuardConfig {
   int hold_ticks = 10;           ///< implausible ticks served by the last command before damping
 };
 
+/// The first check a LowState failed (file comment).
 enum class GuardFault : int {
-  None = 0,
+  None = 0,  ///< every check passed
   StateStale,                ///< no new state for longer than stale_timeout
   StateNotFinite,            ///< NaN / Inf anywhere in the LowState
   JointPositionImplausible,  ///< outside the model's limits + margin
@@ -40,6 +42,7 @@ enum class GuardFault : int {
   FootForceImplausible,      ///< negative beyond noise, or above max_foot_force
 };
 
+/// Description of a fault for logs.
 inline const char* toString(GuardFault f) {
   switch (f) {
     case GuardFault::None: return "none";
@@ -53,10 +56,13 @@ inline const char* toString(GuardFault f) {
   return "unknown";
 }
 
+/// Tells a new LowState from a repeated one and measures the newest state's age
+/// in control ticks (file comment).
 class StateWatchdog {
  public:
-  explicit StateWatchdog(double timeout = 0.02) : timeout_(timeout) {}
-  void setTimeout(double t) { timeout_ = t; }
+  explicit StateWatchdog(double timeout = 0.02) : timeout_(timeout) {}  ///< timeout in s (GuardConfig::stale_timeout)
+  void setTimeout(double t) { timeout_ = t; }  ///< s, age above which the state is stale
+  /// Forget the last stamp: the next state is new.
   void reset() {
     have_ = false;
     age_ = 0.0;
@@ -77,8 +83,8 @@ class StateWatchdog {
     return fresh;
   }
   double age() const { return age_; }        ///< s since the newest state arrived
-  bool repeated() const { return repeated_; }
-  bool stale() const { return age_ > timeout_ + 1e-12; }
+  bool repeated() const { return repeated_; }  ///< the last update() saw the previous stamp again
+  bool stale() const { return age_ > timeout_ + 1e-12; }  ///< age() above the timeout
 
  private:
   double timeout_;
