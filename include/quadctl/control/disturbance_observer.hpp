@@ -39,7 +39,7 @@ struct DisturbanceObserverConfig {
 /// r = [force N; moment N m about the CoM], world frame. Heap-free.
 class DisturbanceObserver {
  public:
-  using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< [linear; angular]: momentum (kg m/s; kg m^2/s about the CoM) or wrench (N; N m), world
+  using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< linear over angular: momentum (kg m/s; kg m^2/s about the CoM) or wrench (N; N m), world
 
   /// Restart at momentum h with a zero estimate (start-up, after a fault).
   void reset(const Vec6& h) {

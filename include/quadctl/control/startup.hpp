@@ -77,7 +77,8 @@ class PostureTransition {
   static constexpr int J = ModelT::kJointsPerLeg;  ///< joints per leg
   using JointVector = typename ModelT::JointVector;  ///< per joint
   using Config = StartupConfig<J>;  ///< timing and gains
-  enum class Kind : int { StandUp = 0, LieDown };  ///< StandUp: gains up, then move; LieDown: move, then gains down
+  /// StandUp: gains up, then move; LieDown: move, then gains down.
+  enum class Kind : int { StandUp = 0, LieDown };
 
   /// Starts a transition at the measured joints q_start.
   void begin(Kind kind, const JointVector& q_start, const JointVector& q_goal, const JointVector& tau_start,

@@ -43,7 +43,9 @@ struct JointFrictionEstimatorConfig {
 template <class ModelT>
 class JointFrictionEstimator {
  public:
+  ///@{
   static constexpr int Nj = ModelT::nj, Nv = ModelT::nv, Legs = ModelT::kLegs, J = ModelT::kJointsPerLeg;  ///< joints, velocity dimension, legs, joints per leg
+  ///@}
   using JointVector = typename ModelT::JointVector;  ///< per joint
   using TangentVector = typename ModelT::TangentVector;  ///< layout of v (world-frame base block)
   using MassMatrix = typename ModelT::MassMatrix;  ///< M on v
