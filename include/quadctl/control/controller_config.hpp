@@ -95,6 +95,9 @@
 
 namespace quadctl::control {
 
+/// Where the planner's single-rigid-body inertia comes from: CompositeNominal (the
+/// model's composite inertia about the CoM at the nominal stance) or Table1 (the
+/// paper's Table 1).
 enum class SrbInertiaSource : int { CompositeNominal = 0, Table1 };
 /// Which feet the WBC treats as in contact.
 enum class ContactSource : int {
@@ -115,7 +118,8 @@ struct ConfigIssue {
   const char* field = nullptr;  ///< e.g. "wbc.gains.com_kp"
   const char* rule = nullptr;   ///< e.g. "finite and >= 0"
   double value = 0.0;           ///< the offending value (NaN-safe to print)
-  bool ok() const { return field == nullptr; }
+  bool ok() const { return field == nullptr; }  ///< no invalid field
+  /// "invalid controller configuration: field = value (must be rule)" (allocates: setup code and logs).
   std::string message() const {
     if (ok()) return "configuration valid";
     std::ostringstream s;
@@ -137,17 +141,19 @@ struct Derived {
 };
 }  // namespace config_detail
 
+/// Everything a Controller is configured with: inputs, fields derived from the
+/// Model, live fields (file comment for which is which). SI units.
 template <class ModelT>
 struct ControllerConfig {
-  static constexpr int kLegs = ModelT::kLegs;
-  using JointVector = typename ModelT::JointVector;
+  static constexpr int kLegs = ModelT::kLegs;  ///< legs
+  using JointVector = typename ModelT::JointVector;  ///< per joint
 
   // ---- inputs (read by configureFromModel) ----------------------------------------------
   double dt = 0.002;           ///< s, tick period (500 Hz as in the paper); fixed at construction
-  double ground_height = 0.0;  ///< world z of the flat ground
-  double friction_mu = 0.6;    ///< ground friction coefficient (cone)
+  double ground_height = 0.0;  ///< m, world z of the flat ground
+  double friction_mu = 0.6;    ///< ground friction coefficient (cone), dimensionless
   bool inscribe_pyramid = true;  ///< pyramid bound mu / sqrt(2) per axis (inside the cone) instead of mu
-  SrbInertiaSource srb_inertia = SrbInertiaSource::CompositeNominal;
+  SrbInertiaSource srb_inertia = SrbInertiaSource::CompositeNominal;  ///< the planner's SRB inertia (planner.force.body)
   /// Nominal foot depth below the thigh joint, as a fraction of the leg reach
   /// (straight-leg length). cos(0.8): the A1's (0, 0.8, -1.6).
   double stance_height_fraction = 0.69670670934716539;
@@ -159,20 +165,24 @@ struct ControllerConfig {
 
   // ---- derived (see the header; an edited value is an override) --------------------------
   double base_height = 0.30;                    ///< m, base origin above the ground at the nominal stance
-  JointVector q_nominal = JointVector::Zero();  ///< nominal standing joint posture
+  JointVector q_nominal = JointVector::Zero();  ///< rad, nominal standing joint posture
 
   // ---- live (read every tick) and planner (fixed at construction) ------------------------
-  ContactSource contact_source = ContactSource::Planned;
-  planner::PlannerParams<kLegs> planner;
-  wbc::WbcConfig<ModelT::nj> wbc;
-  JointGainConfig<ModelT::kJointsPerLeg> gains;
+  ContactSource contact_source = ContactSource::Planned;  ///< live: which feet the WBC treats as in contact
+  planner::PlannerParams<kLegs> planner;  ///< fixed at construction (partly derived)
+  wbc::WbcConfig<ModelT::nj> wbc;  ///< live (partly derived)
+  JointGainConfig<ModelT::kJointsPerLeg> gains;  ///< live: joint PD gains and friction feed-forward
   DisturbanceObserverConfig disturbance;  ///< base-wrench observer (disturbance_observer.hpp)
   /// Online joint damping / Coulomb identification feeding the friction feed-forward.
   estimation::JointFrictionEstimatorConfig friction_estimator;
-  SafetyConfig safety;
+  SafetyConfig safety;  ///< live (command limits derived)
 
   /// Bookkeeping of configureFromModel (what it derived last); not a setting.
   struct DerivedRecord {
+    ///@{
+    /// The value configureFromModel last derived for the config field of the same
+    /// name (planner_*, wbc_*: planner.force.*, wbc.*), and whether the user has
+    /// overridden it since.
     config_detail::Derived<double> base_height;
     config_detail::Derived<JointVector> q_nominal;
     config_detail::Derived<double> dt, swing_height, nominal_height, body_ground, foothold_ground, max_reach;
@@ -183,9 +193,10 @@ struct ControllerConfig {
     config_detail::Derived<double> planner_mu, planner_f_max, planner_R, wbc_mu, wbc_f_max;
     config_detail::Derived<JointVector> wbc_q_nominal;
     config_detail::Derived<Vec3> max_lin_cmd, max_ang_cmd;
-  } derived_;
+    ///@}
+  } derived_;  ///< bookkeeping of the derivation, not a setting
 
-  ControllerConfig() { recordDefaults(); }
+  ControllerConfig() { recordDefaults(); }  ///< Defaults (A1 values); completed from the model by the Controller.
 
  private:
   void recordDefaults() {
@@ -497,10 +508,10 @@ ConfigIssue validateConfig(const ControllerConfig<ModelT>& c) {
 
 /// The construction-time fields a Controller copied into its planner: tick
 /// compares them with config() to detect a change that would otherwise be
-/// ignored (apply it with reconfigure()). Scalars only, no heap.
+/// ignored (apply it with reconfigure()). Fixed-size, no heap.
 template <class ModelT>
 struct FrozenConfig {
-  ControllerConfig<ModelT> c;  // inputs, derived values and planner at construction
+  ControllerConfig<ModelT> c;  ///< the configuration at construction (its inputs, derived values and planner are compared)
   /// The first construction-time field of `now` that differs, or nullptr.
   const char* changedField(const ControllerConfig<ModelT>& now) const {
     if (now.dt != c.dt) return "dt";
