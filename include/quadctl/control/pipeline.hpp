@@ -49,8 +49,12 @@
 
 namespace quadctl::control {
 
+/// The Pipeline's operating mode (file comment): Passive (damping, calibrating),
+/// StandingUp, Handover (posture PD <-> Controller), Active (the Controller),
+/// LyingDown, Damping (a latched fault).
 enum class PipelineMode : int { Passive = 0, StandingUp, Handover, Active, LyingDown, Damping };
 
+/// Name of a mode for logs.
 inline const char* toString(PipelineMode m) {
   switch (m) {
     case PipelineMode::Passive: return "passive";
@@ -63,9 +67,11 @@ inline const char* toString(PipelineMode m) {
   return "unknown";
 }
 
+/// Stages of a Pipeline tick, the index of PipelineDiagnostics::stage_us.
 enum class PipelineStage : int { Guards = 0, Attitude, Contact, State, Controller, Safety, Total, Count };
-inline constexpr int kPipelineStageCount = static_cast<int>(PipelineStage::Count);
+inline constexpr int kPipelineStageCount = static_cast<int>(PipelineStage::Count);  ///< number of PipelineStage values (Count excluded)
 
+/// Name of a stage for logs.
 inline const char* toString(PipelineStage s) {
   switch (s) {
     case PipelineStage::Guards: return "guards";
@@ -80,60 +86,69 @@ inline const char* toString(PipelineStage s) {
   return "unknown";
 }
 
+/// Settings of the Pipeline's own stages (the Controller's are its ControllerConfig).
 template <class ModelT>
 struct PipelineConfig {
-  static constexpr int L = ModelT::kLegs;
+  static constexpr int L = ModelT::kLegs;  ///< legs
   double dt = 0.002;                    ///< s, tick period (the Controller's)
-  GuardConfig guards;
-  StartupConfig<ModelT::kJointsPerLeg> startup;
-  estimation::ContactParams contact;
-  estimation::BaseStateParams<L> state;
+  GuardConfig guards;  ///< watchdog and plausibility checks
+  StartupConfig<ModelT::kJointsPerLeg> startup;  ///< stand-up / lie-down transitions
+  estimation::ContactParams contact;  ///< contact estimator
+  estimation::BaseStateParams<L> state;  ///< base state estimator
   bool use_contact_estimate = false;    ///< the WBC's contact set from the estimate (ContactSource::Estimated)
   bool calibrate_at_start = true;       ///< average IMU biases in Passive before the first stand-up
 };
 
+/// What one Pipeline tick did (Pipeline::diagnostics()).
 template <int Legs>
 struct PipelineDiagnostics {
-  std::uint64_t tick = 0;
-  PipelineMode mode = PipelineMode::Passive;
-  const char* mode_text = "passive";
+  std::uint64_t tick = 0;  ///< ticks since construction
+  PipelineMode mode = PipelineMode::Passive;  ///< mode after this tick
+  const char* mode_text = "passive";  ///< toString(mode)
   GuardFault fault = GuardFault::None;  ///< this tick's guard fault (StateStale also while holding)
-  const char* fault_text = "none";
+  const char* fault_text = "none";  ///< toString(fault)
   GuardFault latched = GuardFault::None;  ///< the fault that put the pipeline in Damping
-  int fault_joint = -1;
+  int fault_joint = -1;  ///< joint index of the failed check, -1: none or not a joint
   bool new_state = true;                ///< the watchdog saw a new sample
   double state_age = 0.0;               ///< s since the newest state
-  int implausible_ticks = 0;
+  int implausible_ticks = 0;  ///< consecutive implausible states so far
   bool held_last = false;               ///< the last command was repeated this tick
-  std::array<estimation::ContactLegEstimate, Legs> contact{};
-  std::array<bool, Legs> planned_stance{};
+  std::array<estimation::ContactLegEstimate, Legs> contact{};  ///< the contact estimate per foot
+  std::array<bool, Legs> planned_stance{};  ///< the planner's stance flags the contact estimator used
+  ///@{
   int early_touchdowns = 0, late_touchdowns = 0, missed_touchdowns = 0;  ///< this tick, feet
-  estimation::BaseStateDiagnostics state;
+  ///@}
+  estimation::BaseStateDiagnostics state;  ///< the base state estimator's report
   bool controller_ran = false;          ///< Controller::tick this tick (its diagnostics: controller())
-  bool controller_safe_mode = false;
+  bool controller_safe_mode = false;  ///< the Controller reported a safe mode this tick
   double handover_alpha = 0.0;          ///< 0 posture PD .. 1 Controller
   double max_torque_step = 0.0;         ///< N m, max |tau_i(k) - tau_i(k-1)| at the measured joints
   double max_torque = 0.0;              ///< N m, max |tau_i| at the measured joints
-  std::array<double, kPipelineStageCount> stage_us{};
+  std::array<double, kPipelineStageCount> stage_us{};  ///< us of wall time per PipelineStage (for logs, not asserted)
 };
 
+/// Sensors to motors in one call: guards, state estimation, contact estimation,
+/// the Controller, start-up / shutdown and fault handling (file comment).
+/// Heap-free after construction.
 template <class ModelT>
 class Pipeline {
  public:
-  static constexpr int L = ModelT::kLegs;
-  static constexpr int J = ModelT::kJointsPerLeg;
-  static constexpr int nj = ModelT::nj;
-  using Ctl = Controller<ModelT>;
-  using LowState = robot::LowState<L, J>;
-  using LowCommand = robot::LowCommand<L, J>;
-  using Config = PipelineConfig<ModelT>;
-  using JointVector = typename ModelT::JointVector;
-  using Diag = PipelineDiagnostics<L>;
+  static constexpr int L = ModelT::kLegs;  ///< legs
+  static constexpr int J = ModelT::kJointsPerLeg;  ///< joints per leg
+  static constexpr int nj = ModelT::nj;  ///< joints
+  using Ctl = Controller<ModelT>;  ///< the Controller it owns
+  using LowState = robot::LowState<L, J>;  ///< input record (IMU in the base frame)
+  using LowCommand = robot::LowCommand<L, J>;  ///< output record (eq. 61 per joint)
+  using Config = PipelineConfig<ModelT>;  ///< its settings
+  using JointVector = typename ModelT::JointVector;  ///< per joint
+  using Diag = PipelineDiagnostics<L>;  ///< its report
 
   /// Defaults: makePipelineConfig(model, ctl_cfg).
   Pipeline(const ModelT& model, const typename Ctl::Config& ctl_cfg)
       : Pipeline(model, ctl_cfg, defaultConfig(model, ctl_cfg)) {}
-  explicit Pipeline(const ModelT& model) : Pipeline(model, makeControllerConfig(model)) {}
+  explicit Pipeline(const ModelT& model) : Pipeline(model, makeControllerConfig(model)) {}  ///< With the Controller's defaults for the model.
+  /// With explicit Controller and Pipeline settings; starts Passive (calibrating if
+  /// cfg.calibrate_at_start).
   Pipeline(const ModelT& model, const typename Ctl::Config& ctl_cfg, const Config& cfg)
       : model_(model), cfg_(cfg), ctl_(model, ctl_cfg), contact_(cfg.contact), state_(model, cfg.state),
         watchdog_(cfg.guards.stale_timeout) {
@@ -184,17 +199,18 @@ class Pipeline {
     enterPassive();
   }
 
+  /// One tick: the low-level state s in, the motor command out (every dt, heap-free).
   const LowCommand& tick(const LowState& s, const ControllerCommand& command);
 
-  PipelineMode mode() const { return mode_; }
-  const Diag& diagnostics() const { return diag_; }
-  Ctl& controller() { return ctl_; }
-  const Ctl& controller() const { return ctl_; }
-  const estimation::ContactEstimator<L>& contactEstimator() const { return contact_; }
-  estimation::BaseStateEstimator<ModelT>& stateEstimator() { return state_; }
-  const estimation::BaseStateEstimator<ModelT>& stateEstimator() const { return state_; }
-  Config& config() { return cfg_; }
-  const LowCommand& output() const { return out_; }
+  PipelineMode mode() const { return mode_; }  ///< current mode
+  const Diag& diagnostics() const { return diag_; }  ///< the last tick's report
+  Ctl& controller() { return ctl_; }  ///< the Controller (its config, diagnostics)
+  const Ctl& controller() const { return ctl_; }  ///< the Controller
+  const estimation::ContactEstimator<L>& contactEstimator() const { return contact_; }  ///< the contact estimator
+  estimation::BaseStateEstimator<ModelT>& stateEstimator() { return state_; }  ///< the base state estimator
+  const estimation::BaseStateEstimator<ModelT>& stateEstimator() const { return state_; }  ///< the base state estimator
+  Config& config() { return cfg_; }  ///< settings (read each tick)
+  const LowCommand& output() const { return out_; }  ///< the last command
 
  private:
   template <class T>
