@@ -35,23 +35,24 @@
 
 namespace quadctl::planner {
 
-using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;  ///< 6-vector: linear over angular parts (see each use), world unless noted
 
 /// Single-rigid-body mass properties: mass (kg) and inertia about the CoM in
 /// the body frame (kg m^2).
 struct SrbInertia {
-  double mass = 13.68;
-  Mat3 inertia = Vec3(0.17, 0.57, 0.64).asDiagonal();
-  /// The paper's Table 1 (A1). The controller instead passes the model's
-  /// total mass (and the base-lumped inertia), see MotionPlanner.
+  double mass = 13.68;  ///< kg
+  Mat3 inertia = Vec3(0.17, 0.57, 0.64).asDiagonal();  ///< kg m^2, about the CoM, body frame
+  /// The paper's Table 1 (A1). The Controller passes the model's total mass
+  /// and, by default, its composite inertia about the CoM at the nominal
+  /// stance instead (ControllerConfig::srb_inertia).
   static SrbInertia table1() { return SrbInertia(); }
 };
 
 /// PD gains of eq. 27 on (x, y, z, roll, pitch, yaw) of the heading frame,
 /// in acceleration units (1/s^2, 1/s).
 struct PdGains {
-  Vec6 kp = Vec6::Zero();
-  Vec6 kd = Vec6::Zero();
+  Vec6 kp = Vec6::Zero();  ///< 1/s^2, on (x, y, z, roll, pitch, yaw) of the heading frame
+  Vec6 kd = Vec6::Zero();  ///< 1/s, same axes
 
   /// The paper's Table 2. There the WBC's own CoM and orientation tasks
   /// (eq. 46) close the loop and these forces are only a regularisation
@@ -82,6 +83,7 @@ struct PdGains {
   }
 };
 
+/// Where ContactForceResult::force came from.
 enum class ForceSource {
   Qp,                ///< the QP solution
   NoContact,         ///< no stance foot (flight): all forces zero, QP not run
@@ -89,6 +91,7 @@ enum class ForceSource {
   FallbackStatic,    ///< QP failed, no usable last good: m g shared by the stance feet
 };
 
+/// Name of a force source for logs.
 inline const char* forceSourceName(ForceSource s) {
   switch (s) {
     case ForceSource::Qp: return "qp";
@@ -99,9 +102,10 @@ inline const char* forceSourceName(ForceSource s) {
   return "unknown";
 }
 
+/// Settings of the single-rigid-body force QP, eqs. 17-28 (units per field).
 struct ContactForceParams {
-  SrbInertia body = SrbInertia::table1();
-  PdGains gains = PdGains::tuned();
+  SrbInertia body = SrbInertia::table1();  ///< the body's mass and inertia (Controller: from the model)
+  PdGains gains = PdGains::tuned();  ///< eq. 27 PD gains, heading frame
   /// Q of eq. 28 on (x, y, z, roll, pitch, yaw) accelerations, heading
   /// frame: height and attitude first, then horizontal and yaw.
   Vec6 Q = (Vec6() << 1.0, 1.0, 5.0, 5.0, 5.0, 1.0).finished();
@@ -112,36 +116,40 @@ struct ContactForceParams {
   double mu = 0.6;      ///< friction coefficient of the pyramid
   double f_min = 2.0;   ///< N, stance normal force lower bound (keeps contacts loaded)
   double f_max = 150.0; ///< N, per foot
-  Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< m/s^2, world
   double fallback_max_age = 0.1;  ///< s, last good forces older than this are not reused
 };
 
+/// The force QP's answer for one tick.
 template <int Legs>
 struct ContactForceResult {
   std::array<Vec3, Legs> force{};  ///< world, force ON the body AT foot i; zero for swing feet
-  ForceSource source = ForceSource::NoContact;
+  ForceSource source = ForceSource::NoContact;  ///< where force came from
   qp::Status qp_status = qp::Status::Optimal;  ///< of the last solve (meaningless for NoContact)
-  int qp_iterations = 0;
+  int qp_iterations = 0;  ///< active-set changes of the last solve
   bool limits_active = false;  ///< a pyramid or normal-force bound is active (request not fully met)
   double projection = 0.0;     ///< N, largest change the final projection made to the QP forces (round-off)
   Vec6 acc_des = Vec6::Zero();       ///< eq. 27 target [pdd; wdot], world
   Vec6 acc_achieved = Vec6::Zero();  ///< M f + gbar with the returned forces (gravity only in flight)
+  /// The forces are a fallback (the QP failed this tick).
   bool fallback() const { return source == ForceSource::FallbackLastGood || source == ForceSource::FallbackStatic; }
 };
 
+/// The contact-force QP on the single rigid body (eqs. 17-28; file comment),
+/// with a friction pyramid and fallbacks; heap-free.
 template <int Legs>
 class ContactForcePlanner {
  public:
-  static constexpr int kN = 3 * Legs;
+  static constexpr int kN = 3 * Legs;  ///< QP variables: a 3-D force per foot
   static constexpr int kMIn = 5 * Legs;
   // No equality rows (resized to 0), but MEqMax = 2: a 0 bound trips an Eigen
   // assert (zero-size storage) and 1 is rejected for column-major 1 x N storage.
-  using QpSolver = qp::Solver<kN, 2, kMIn>;
-  using Problem = qp::Problem<kN, 2, kMIn>;
-  using QpResult = qp::Result<kN, 2, kMIn>;
-  using Result = ContactForceResult<Legs>;
+  using QpSolver = qp::Solver<kN, 2, kMIn>;  ///< the dense QP solver
+  using Problem = qp::Problem<kN, 2, kMIn>;  ///< the QP
+  using QpResult = qp::Result<kN, 2, kMIn>;  ///< the QP's solution and info
+  using Result = ContactForceResult<Legs>;  ///< what compute() returns
 
-  explicit ContactForcePlanner(const ContactForceParams& p = ContactForceParams()) : p_(p) {}
+  explicit ContactForcePlanner(const ContactForceParams& p = ContactForceParams()) : p_(p) {}  ///< With the given settings; no fallback memory.
 
   /// Eq. 27: feed-forward + PD, [CoM acceleration; angular acceleration], world.
   Vec6 desiredAcceleration(const MeasuredState<Legs>& m, const BodyReferenceState& d) const {
@@ -172,10 +180,10 @@ class ContactForcePlanner {
     return Vec3(fx, fy, fz);
   }
 
-  const Result& result() const { return res_; }
-  const ContactForceParams& params() const { return p_; }
-  ContactForceParams& params() { return p_; }
-  QpSolver& solver() { return solver_; }
+  const Result& result() const { return res_; }  ///< the last compute()'s result
+  const ContactForceParams& params() const { return p_; }  ///< settings
+  ContactForceParams& params() { return p_; }  ///< settings; changes apply at the next compute()
+  QpSolver& solver() { return solver_; }  ///< the QP solver (its settings)
   /// Forget the fallback memory and the warm start.
   void reset() {
     have_last_ = false;
