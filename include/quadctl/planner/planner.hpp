@@ -38,9 +38,9 @@ struct PlannerStatus {
   bool force_limits_active = false;   ///< the QP hit the friction pyramid or a normal-force bound
   bool gait_switched = false;         ///< the gait changed this tick
   bool gait_rejected = false;         ///< the forced gait was no GaitType value; stand used
-  ForceSource force_source = ForceSource::NoContact;
-  qp::Status qp_status = qp::Status::Optimal;
-  int qp_iterations = 0;
+  ForceSource force_source = ForceSource::NoContact;  ///< where the planned forces came from
+  qp::Status qp_status = qp::Status::Optimal;  ///< the force QP's status (meaningless for NoContact)
+  int qp_iterations = 0;  ///< the force QP's active-set changes
 };
 
 /// One tick of the plan. World frame everywhere; legs FL, FR, RL, RR for a quadruped.
@@ -49,28 +49,30 @@ struct PlannerOutput {
   double time = 0.0;  ///< s since reset, after this tick
 
   // Desired body motion (the body reference).
-  Vec3 com_pos = Vec3::Zero();    ///< desired CoM position
-  Vec3 com_vel = Vec3::Zero();    ///< desired CoM velocity
-  Vec3 com_acc = Vec3::Zero();    ///< desired CoM acceleration (feed-forward, without PD)
+  Vec3 com_pos = Vec3::Zero();  ///< m, desired CoM position
+  Vec3 com_vel = Vec3::Zero();  ///< m/s, desired CoM velocity
+  Vec3 com_acc = Vec3::Zero();  ///< m/s^2, desired CoM acceleration (feed-forward, without PD)
   Mat3 R = Mat3::Identity();      ///< desired base orientation, base -> world
-  Vec3 omega = Vec3::Zero();      ///< desired base angular velocity
-  Vec3 omega_dot = Vec3::Zero();  ///< desired base angular acceleration (feed-forward)
+  Vec3 omega = Vec3::Zero();  ///< rad/s, desired base angular velocity, world
+  Vec3 omega_dot = Vec3::Zero();  ///< rad/s^2, desired base angular acceleration (feed-forward)
 
   // Per leg.
   std::array<bool, Legs> stance{};      ///< in contact (stance) this tick
   std::array<double, Legs> phase{};     ///< [0, 1) within the current stance or swing
   std::array<double, Legs> time_left{}; ///< s left in the current stance or swing (+inf: stance in stand)
   std::array<double, Legs> swing_duration{};  ///< s, T_sw of the current swing (stance: of the next one)
-  std::array<Vec3, Legs> foot_pos{};    ///< reference; stance: the held foothold (foot at touch-down)
-  std::array<Vec3, Legs> foot_vel{};    ///< reference; zero in stance
-  std::array<Vec3, Legs> foot_acc{};    ///< reference; zero in stance
-  std::array<Vec3, Legs> foothold{};    ///< planned landing point (swing), the held point (stance)
-  std::array<Vec3, Legs> force{};       ///< desired contact force ON the body at the foot; zero in swing
+  std::array<Vec3, Legs> foot_pos{};  ///< m, reference; stance: the held foothold (foot at touch-down)
+  std::array<Vec3, Legs> foot_vel{};  ///< m/s, reference; zero in stance
+  std::array<Vec3, Legs> foot_acc{};  ///< m/s^2, reference; zero in stance
+  std::array<Vec3, Legs> foothold{};  ///< m, planned landing point (swing), the held point (stance)
+  std::array<Vec3, Legs> force{};  ///< N, desired ground force ON the body at the foot; zero in swing
 
   GaitType gait = GaitType::Stand;      ///< gait in use
-  PlannerStatus status;
+  PlannerStatus status;  ///< what else happened this tick
 };
 
+/// Settings of every planner stage (A1 defaults; the Controller derives the
+/// model-dependent ones, ControllerConfig).
 template <int Legs>
 struct PlannerParams {
   double dt = 0.002;           ///< s, tick period (the paper runs at 500 Hz)
@@ -79,18 +81,21 @@ struct PlannerParams {
   /// command), so turning on the spot steps. Force GaitType::Stand in the
   /// command for body twisting in place.
   double turn_radius = 0.2;
-  GaitSchedulerParams<Legs> gait;
+  GaitSchedulerParams<Legs> gait;  ///< gait table and selection
   BodyReferenceParams body;     ///< keep body.ground_height == foothold.ground_height
-  FootholdParams<Legs> foothold;
+  FootholdParams<Legs> foothold;  ///< eq. 10 gains and limits
   ContactForceParams force;     ///< force.body: set mass/inertia from the robot model
 };
 
+/// One planner tick (paper Sect. 2, Fig. 2): body reference, gait, footholds,
+/// swing references, contact forces (file comment). Heap-free.
 template <int Legs>
 class MotionPlanner {
  public:
-  using Params = PlannerParams<Legs>;
-  using Output = PlannerOutput<Legs>;
+  using Params = PlannerParams<Legs>;  ///< settings
+  using Output = PlannerOutput<Legs>;  ///< what update() returns (world frame)
 
+  /// With the given settings; the first update() resets at the measured state.
   explicit MotionPlanner(const Params& p = Params())
       : p_(p), gait_(p.gait), body_(p.body), foothold_(p.foothold), force_(p.force) {}
 
@@ -118,15 +123,15 @@ class MotionPlanner {
   /// One tick of p.dt.
   const Output& update(const MeasuredState<Legs>& m, const MotionCommand& c) noexcept;
 
-  const Output& output() const { return out_; }
-  const Params& params() const { return p_; }
-  GaitScheduler<Legs>& gaitScheduler() { return gait_; }
-  const GaitScheduler<Legs>& gaitScheduler() const { return gait_; }
-  BodyReference& bodyReference() { return body_; }
-  const BodyReference& bodyReference() const { return body_; }
-  FootholdPlanner<Legs>& footholdPlanner() { return foothold_; }
-  ContactForcePlanner<Legs>& contactForcePlanner() { return force_; }
-  const ContactForcePlanner<Legs>& contactForcePlanner() const { return force_; }
+  const Output& output() const { return out_; }  ///< the last update()'s plan
+  const Params& params() const { return p_; }  ///< settings
+  GaitScheduler<Legs>& gaitScheduler() { return gait_; }  ///< the gait scheduler
+  const GaitScheduler<Legs>& gaitScheduler() const { return gait_; }  ///< the gait scheduler
+  BodyReference& bodyReference() { return body_; }  ///< the body reference
+  const BodyReference& bodyReference() const { return body_; }  ///< the body reference
+  FootholdPlanner<Legs>& footholdPlanner() { return foothold_; }  ///< the foothold planner
+  ContactForcePlanner<Legs>& contactForcePlanner() { return force_; }  ///< the contact-force QP
+  const ContactForcePlanner<Legs>& contactForcePlanner() const { return force_; }  ///< the contact-force QP
 
  private:
   Vec3 nominalFoot(int i, const Vec3& p, double yaw) const {
