@@ -67,6 +67,7 @@ inline qp::Settings hierarchyQpSettings() {
   return s;
 }
 
+/// Tolerances and options of the strict hierarchy (eqs. 48-58; file comment).
 struct HierarchySettings {
   /// Pivot threshold relative to the largest weighted row norm of the level
   /// (see null_space.hpp).
@@ -87,7 +88,7 @@ struct HierarchySettings {
   /// task). The WBC turns it off in the tick and computes it only when its
   /// report is asked for (levelObjectives()).
   bool report_objectives = true;
-  qp::Settings qp = hierarchyQpSettings();
+  qp::Settings qp = hierarchyQpSettings();  ///< QP settings of the levels solved as QPs
 };
 
 /// How a level was solved.
@@ -100,6 +101,7 @@ enum class LevelStatus : int {
   Failed,        ///< the QP failed (see qp_status)
 };
 
+/// Name of a level status for logs.
 inline const char* toString(LevelStatus s) {
   switch (s) {
     case LevelStatus::NotRun: return "not-run";
@@ -112,49 +114,54 @@ inline const char* toString(LevelStatus s) {
   return "unknown";
 }
 
+/// How one priority level was solved.
 struct LevelReport {
-  int priority = -1;
-  int tasks = 0;
+  int priority = -1;  ///< the level's priority (0 highest)
+  int tasks = 0;  ///< enabled tasks at this priority
   int rows_eq = 0;      ///< stacked equality rows
   int rows_in = 0;      ///< own inequality rows
   int free_before = 0;  ///< columns of Z entering the level
   int rank = 0;         ///< rank of B_p = A_p Z
   int free_after = 0;   ///< columns of Z leaving it
-  LevelStatus status = LevelStatus::NotRun;
+  LevelStatus status = LevelStatus::NotRun;  ///< how it was solved
   qp::Status qp_status = qp::Status::Optimal;  ///< of the last QP of this level (if any)
   int qp_iterations = 0;                       ///< summed over this level's QPs
-  int qp_solves = 0;
+  int qp_solves = 0;  ///< QPs solved for this level (backtracks re-solve)
   double objective = 0.0;  ///< sqrt(sum w^2 (|A z - b|^2 + |s_in|^2)) at the final z
   int frozen_widened = 0;  ///< times the frozen rows above had to be widened by the tolerance (solveLevelQp)
 };
 
+/// The last solve of a HierarchicalSolver (or WeightedSolver: one entry per priority).
 template <int MaxLevels>
 struct HierarchyReport {
-  int num_levels = 0;
-  std::array<LevelReport, MaxLevels> levels{};
+  int num_levels = 0;  ///< priority levels with enabled tasks
+  std::array<LevelReport, MaxLevels> levels{};  ///< per level, highest priority first (first num_levels used)
   int backtracks = 0;  ///< tentative levels re-solved as QPs
-  int qp_solves = 0;
-  bool success = false;
-  int failed_level = -1;
-  qp::Status failure_status = qp::Status::Optimal;
+  int qp_solves = 0;  ///< QPs solved in total
+  bool success = false;  ///< every level solved (z is the solution)
+  int failed_level = -1;  ///< the level that failed, -1: none
+  qp::Status failure_status = qp::Status::Optimal;  ///< the failed level's QP status (Optimal: none failed)
 };
 
+/// Strict task hierarchy on z (eqs. 48-58; file comment): orthonormal null-space
+/// bases per level, least-squares levels where possible, QPs with frozen slacks
+/// where inequalities bind. Heap-free, bounded by the template sizes.
 template <int NZ, int EqMax, int InMax, int MaxTasks, int LevelEqMax, int InTotalMax>
 class HierarchicalSolver {
  public:
-  using TaskT = Task<NZ, EqMax, InMax>;
-  using Vector = BoundedVector<NZ>;
-  using Report = HierarchyReport<MaxTasks>;
-  static constexpr int kQpN = NZ + InTotalMax;   // u plus one slack per own row
-  static constexpr int kQpIn = 2 * InTotalMax;  // a two-sided row with slack is two rows
-  using QpProblem = qp::Problem<kQpN, 0, kQpIn>;
-  using QpResult = qp::Result<kQpN, 0, kQpIn>;
-  using QpSolver = qp::Solver<kQpN, 0, kQpIn>;
+  using TaskT = Task<NZ, EqMax, InMax>;  ///< rows of one task
+  using Vector = BoundedVector<NZ>;  ///< z
+  using Report = HierarchyReport<MaxTasks>;  ///< report of a solve
+  static constexpr int kQpN = NZ + InTotalMax;  ///< most QP variables: u plus one slack per own row
+  static constexpr int kQpIn = 2 * InTotalMax;  ///< most QP inequality rows: a two-sided row with slack is two rows
+  using QpProblem = qp::Problem<kQpN, 0, kQpIn>;  ///< a level's QP
+  using QpResult = qp::Result<kQpN, 0, kQpIn>;  ///< a level's QP solution and info
+  using QpSolver = qp::Solver<kQpN, 0, kQpIn>;  ///< the level QP solver
 
-  HierarchySettings settings;
+  HierarchySettings settings;  ///< may be changed between solves
 
   HierarchicalSolver() = default;
-  explicit HierarchicalSolver(const HierarchySettings& s) : settings(s) {}
+  explicit HierarchicalSolver(const HierarchySettings& s) : settings(s) {}  ///< With the given settings.
 
   /// Solves the hierarchy of `count` tasks (disabled ones are ignored), all
   /// with n columns, into z (size n). `signature` identifies the problem
@@ -164,7 +171,7 @@ class HierarchicalSolver {
   /// which level failed and why.
   bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0);
 
-  const Report& report() const { return report_; }
+  const Report& report() const { return report_; }  ///< the last solve's report
   /// LevelReport::objective of the last solve's levels at z into rep (the
   /// tasks passed to that solve must still be alive and unchanged).
   void levelObjectives(const Vector& z, Report& rep) const {

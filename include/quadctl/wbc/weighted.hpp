@@ -28,36 +28,39 @@
 
 namespace quadctl::wbc {
 
+/// Settings of the weighted mode (one QP for all priorities; file comment).
 struct WeightedSettings {
   double level_ratio = 100.0;        ///< weight ratio between consecutive soft priorities
   double hard_slack_weight = 1e3;    ///< slack weight of the hard inequalities in the fallback
   bool report_objectives = true;     ///< as HierarchySettings::report_objectives
-  qp::Settings qp;
+  qp::Settings qp;  ///< the QP's settings
 };
 
+/// All priorities in one QP: the highest hard, the others weighted by
+/// level_ratio per level (file comment). Heap-free.
 template <int NZ, int EqMax, int InMax, int MaxTasks, int LevelEqMax, int InTotalMax>
 class WeightedSolver {
  public:
-  using TaskT = Task<NZ, EqMax, InMax>;
-  using Vector = BoundedVector<NZ>;
-  using Report = HierarchyReport<MaxTasks>;
-  static constexpr int kQpN = NZ + InTotalMax;
-  static constexpr int kQpIn = 2 * InTotalMax;
-  using QpProblem = qp::Problem<kQpN, LevelEqMax, kQpIn>;
-  using QpResult = qp::Result<kQpN, LevelEqMax, kQpIn>;
-  using QpSolver = qp::Solver<kQpN, LevelEqMax, kQpIn>;
+  using TaskT = Task<NZ, EqMax, InMax>;  ///< rows of one task
+  using Vector = BoundedVector<NZ>;  ///< z
+  using Report = HierarchyReport<MaxTasks>;  ///< report of a solve (one entry per priority)
+  static constexpr int kQpN = NZ + InTotalMax;  ///< most QP variables: z plus one slack per inequality row
+  static constexpr int kQpIn = 2 * InTotalMax;  ///< most QP inequality rows: a two-sided row with slack is two rows
+  using QpProblem = qp::Problem<kQpN, LevelEqMax, kQpIn>;  ///< the QP
+  using QpResult = qp::Result<kQpN, LevelEqMax, kQpIn>;  ///< its solution and info
+  using QpSolver = qp::Solver<kQpN, LevelEqMax, kQpIn>;  ///< the QP solver
 
-  WeightedSettings settings;
+  WeightedSettings settings;  ///< may be changed between solves
 
   WeightedSolver() = default;
-  explicit WeightedSolver(const WeightedSettings& s) : settings(s) {}
+  explicit WeightedSolver(const WeightedSettings& s) : settings(s) {}  ///< With the given settings.
 
   /// Same contract as HierarchicalSolver::solve. The report has one entry
   /// per priority (status QpHard / QpSlack for all of them, the objective
   /// per priority as in the hierarchy).
   bool solve(const TaskT* const* tasks, int count, int n, Vector& z, unsigned signature = 0);
 
-  const Report& report() const { return report_; }
+  const Report& report() const { return report_; }  ///< the last solve's report
   /// LevelReport::objective per priority at z into rep (the tasks of the
   /// last solve must still be alive and unchanged).
   void levelObjectives(const Vector& z, Report& rep) const {
