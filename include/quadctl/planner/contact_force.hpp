@@ -141,7 +141,7 @@ template <int Legs>
 class ContactForcePlanner {
  public:
   static constexpr int kN = 3 * Legs;  ///< QP variables: a 3-D force per foot
-  static constexpr int kMIn = 5 * Legs;
+  static constexpr int kMIn = 5 * Legs;  ///< QP inequality rows: the pyramid and normal-force rows per foot
   // No equality rows (resized to 0), but MEqMax = 2: a 0 bound trips an Eigen
   // assert (zero-size storage) and 1 is rejected for column-major 1 x N storage.
   using QpSolver = qp::Solver<kN, 2, kMIn>;  ///< the dense QP solver

@@ -188,7 +188,7 @@ class HierarchicalSolver {
   /// after level p (n x free_after), for tests and analysis (for a level
   /// inside a merged group, only the group's last level has its basis).
   int numLevels() const { return L_; }
-  const BoundedMatrix<NZ, NZ>& basisAfter(int p) const { return Z_[p + 1]; }
+  const BoundedMatrix<NZ, NZ>& basisAfter(int p) const { return Z_[p + 1]; }  ///< Z after level p (n x free_after)
 
  private:
   enum class Mode : unsigned char { Deferred, Qp };
