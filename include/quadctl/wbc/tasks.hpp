@@ -160,55 +160,75 @@ void postureTask(const ContactSet<Legs>& cs, const typename ModelT::ConfigVector
 
 namespace builtin {
 
+/// Eq. 35 (corrected): the floating-base rows of the equations of motion (6 rows).
 template <class ModelT>
 struct DynamicConsistency {
-  static constexpr TaskId kId = TaskId::DynamicConsistency;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 6, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::DynamicConsistency;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 6, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     dynamicConsistencyTask(c.data, c.contacts, t);
   }
 };
 
+/// Eq. 36: joint torques of eq. 32 within +-torque_limit_scale tau_max (N m; nj rows).
 template <class ModelT>
 struct TorqueLimits {
-  static constexpr TaskId kId = TaskId::TorqueLimits;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 0, kRowsIn = ModelT::nj;
+  static constexpr TaskId kId = TaskId::TorqueLimits;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 0, kRowsIn = ModelT::nj;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     torqueLimitTask(c.data, c.contacts, typename ModelT::JointVector(c.config.torque_limit_scale * c.model.tau_max), t);
   }
 };
 
+/// Eq. 37: the friction pyramid of eq. 26 and f_min <= f_z <= f_max per stance foot.
 template <class ModelT>
 struct ContactForceLimits {
-  static constexpr TaskId kId = TaskId::ContactForceLimits;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 0, kRowsIn = 5 * ModelT::kLegs;
+  static constexpr TaskId kId = TaskId::ContactForceLimits;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 0, kRowsIn = 5 * ModelT::kLegs;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     contactForceLimitTask(ModelT::nv, c.contacts, c.config.mu, c.config.f_min, c.config.f_max, t);
   }
 };
 
+/// Eqs. 38-39: stance feet do not accelerate (3 rows per stance foot, world).
 template <class ModelT>
 struct ContactMotion {
-  static constexpr TaskId kId = TaskId::ContactMotion;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::ContactMotion;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     contactMotionTask(c.data, c.contacts, t);
   }
 };
 
+/// Eqs. 41-43 on the CoM: acceleration = reference + PD (world rows, gains WbcGains::com_*).
 template <class ModelT>
 struct ComPosition {
-  static constexpr TaskId kId = TaskId::ComPosition;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 3, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::ComPosition;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 3, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     const WbcGains& g = c.config.gains;
@@ -216,11 +236,15 @@ struct ComPosition {
   }
 };
 
+/// Eqs. 44-46: base angular acceleration = reference + PD on the SO(3) error (world rows, gains WbcGains::ori_*).
 template <class ModelT>
 struct BaseOrientation {
-  static constexpr TaskId kId = TaskId::BaseOrientation;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 3, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::BaseOrientation;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 3, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     const WbcGains& g = c.config.gains;
@@ -228,11 +252,15 @@ struct BaseOrientation {
   }
 };
 
+/// Eqs. 41-43 on the swing feet (3 world rows per swing foot, gains WbcGains::swing_*).
 template <class ModelT>
 struct SwingFootPosition {
-  static constexpr TaskId kId = TaskId::SwingFootPosition;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::SwingFootPosition;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     const WbcGains& g = c.config.gains;
@@ -240,22 +268,30 @@ struct SwingFootPosition {
   }
 };
 
+/// Eq. 40: stance forces = the planner's forces (N, world; 3 rows per stance foot).
 template <class ModelT>
 struct ContactForceRegularisation {
-  static constexpr TaskId kId = TaskId::ContactForceRegularisation;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::ContactForceRegularisation;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = 3 * ModelT::kLegs, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     contactForceRegularisationTask(ModelT::nv, c.contacts, c.ref.force, t);
   }
 };
 
+/// Eq. 47: joint accelerations towards the nominal posture (nj rows, gains WbcGains::posture_*).
 template <class ModelT>
 struct Posture {
-  static constexpr TaskId kId = TaskId::Posture;
-  static constexpr const char* kName = toString(kId);
-  static constexpr int kRowsEq = ModelT::nj, kRowsIn = 0;
+  static constexpr TaskId kId = TaskId::Posture;  ///< its TaskId (index in WbcConfig::tasks)
+  static constexpr const char* kName = toString(kId);  ///< name in reports
+  ///@{
+  static constexpr int kRowsEq = ModelT::nj, kRowsIn = 0;  ///< most equality / inequality rows it writes
+  ///@}
+  /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>
   void fill(const TaskContext<ModelT>& c, Rows& t) const {
     postureTask<ModelT>(c.contacts, c.q, c.v, c.config.q_nominal, c.config.gains.posture_kp, c.config.gains.posture_kd, t);
