@@ -38,8 +38,9 @@ enum class TaskId : int {
   Posture,                     ///< eq. 47, minimum motion / nominal posture
   Count
 };
-inline constexpr int kTaskCount = static_cast<int>(TaskId::Count);
+inline constexpr int kTaskCount = static_cast<int>(TaskId::Count);  ///< number of built-in tasks (Count excluded)
 
+/// Name of a task for reports and logs.
 constexpr const char* toString(TaskId id) {
   switch (id) {
     case TaskId::DynamicConsistency: return "dynamic-consistency";
@@ -56,11 +57,13 @@ constexpr const char* toString(TaskId id) {
   return "unknown";
 }
 
+/// How the task priorities are solved.
 enum class WbcMode : int {
   Hierarchical = 0,  ///< strict hierarchy, eqs. 51-58 (hierarchy.hpp)
   Weighted,          ///< one QP, highest priority hard, the rest weighted (weighted.hpp)
 };
 
+/// Priority and weight of one task (configuration, may change between ticks).
 struct TaskSetting {
   int priority = 0;     ///< 0 highest; < 0 disables the task
   double weight = 1.0;  ///< row scale within the priority (> 0 and finite, else the task is off)
@@ -73,33 +76,36 @@ inline constexpr int kMaxExtraTasks = 4;
 /// Gains of the motion tasks (acceleration units: 1/s^2, 1/s).
 struct WbcGains {
   Vec3 com_kp = Vec3(60.0, 60.0, 100.0);   ///< eq. 43 (the planner's forces carry the feed-forward)
-  Vec3 com_kd = Vec3(15.0, 15.0, 20.0);
+  Vec3 com_kd = Vec3(15.0, 15.0, 20.0);  ///< 1/s, eq. 43 damping, axes as com_kp
   Vec3 ori_kp = Vec3(100.0, 100.0, 60.0);  ///< eq. 46, world frame
-  Vec3 ori_kd = Vec3(20.0, 20.0, 15.0);
+  Vec3 ori_kd = Vec3(20.0, 20.0, 15.0);  ///< 1/s, eq. 46 damping, axes as ori_kp
   Vec3 swing_kp = Vec3(400.0, 400.0, 400.0);  ///< eq. 43 on the swing feet (omega_n 20 rad/s)
   Vec3 swing_kd = Vec3(40.0, 40.0, 40.0);     ///< critically damped
   double posture_kp = 40.0;                  ///< eq. 47
-  double posture_kd = 12.0;
+  double posture_kd = 12.0;  ///< 1/s, eq. 47 damping
 };
 
+/// The QP settings of both WBC modes: solver defaults with 3 refinement passes.
 inline qp::Settings defaultQpSettings() {
   qp::Settings s;
   s.refinement_steps = 3;
   return s;
 }
 
+/// Everything the whole-body controller is configured with (file comment); every
+/// field may change between ticks.
 template <int Nj>
 struct WbcConfig {
-  using JointVector = Eigen::Matrix<double, Nj, 1>;
+  using JointVector = Eigen::Matrix<double, Nj, 1>;  ///< per joint
 
-  WbcMode mode = WbcMode::Hierarchical;
+  WbcMode mode = WbcMode::Hierarchical;  ///< strict hierarchy (default) or one weighted QP
   /// Priority and weight per TaskId; default: Table 3's priorities with the
   /// planner's contact forces weighted up (robustTable3()).
   std::array<TaskSetting, kTaskCount> tasks = robustTable3();
   /// Priority and weight of the i-th extra task type of a
   /// WholeBodyController<ModelT, Extra...> (task_context.hpp); off until set.
   std::array<TaskSetting, kMaxExtraTasks> extra_tasks = offTasks();
-  WbcGains gains;
+  WbcGains gains;  ///< gains of the motion tasks
 
   // Limits.
   double mu = 0.6;        ///< friction coefficient of the pyramid (eq. 26); >= the planner's
@@ -114,13 +120,13 @@ struct WbcConfig {
   double multiplier_tolerance = 1e-9;    ///< hierarchy.hpp
   bool defer_feasibility = true;         ///< hierarchy.hpp
   double weighted_level_ratio = 100.0;   ///< weighted.hpp: weight ratio between priorities
-  double weighted_hard_slack_weight = 1e3;
+  double weighted_hard_slack_weight = 1e3;  ///< weighted.hpp: slack weight of the hard rows when they are infeasible (eq. 48)
   /// QP settings of both modes: solver defaults with 3 refinement passes
   /// (same as hierarchyQpSettings()).
   qp::Settings qp = defaultQpSettings();
 
-  TaskSetting& task(TaskId id) { return tasks[static_cast<int>(id)]; }
-  const TaskSetting& task(TaskId id) const { return tasks[static_cast<int>(id)]; }
+  TaskSetting& task(TaskId id) { return tasks[static_cast<int>(id)]; }  ///< setting of a built-in task
+  const TaskSetting& task(TaskId id) const { return tasks[static_cast<int>(id)]; }  ///< setting of a built-in task
 
   /// Table 3's priorities with weights for a robot that is not its model
   /// (issue 9, docs/robustness.md): contact-force tracking 3.0 (Table 3:
@@ -140,6 +146,7 @@ struct WbcConfig {
     return t;
   }
 
+  /// Every extra task off (priority -1), the default of extra_tasks.
   static std::array<TaskSetting, kMaxExtraTasks> offTasks() {
     std::array<TaskSetting, kMaxExtraTasks> t{};
     for (TaskSetting& s : t) s.priority = -1;
