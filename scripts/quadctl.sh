@@ -12,6 +12,9 @@
 #                                 3. Clang Debug + AddressSanitizer + UBSan:
 #                                    unit tests
 #                                 4. libFuzzer on the URDF loader
+#                                 5. the Doxygen API reference (any
+#                                    warning fails it)
+#   ./scripts/quadctl.sh docs   the API reference alone: build/docs/html
 #   ./scripts/quadctl.sh deps   only install the Debian packages
 # Environment: BUILD_DIR (default ./build), JOBS (default nproc),
 #              FUZZ_SECONDS (default 30; 0 skips the fuzzer).
@@ -22,7 +25,7 @@ jobs="${JOBS:-$(nproc)}"
 
 packages=(build-essential cmake libeigen3-dev liburdfdom-dev doctest-dev libsimbody-dev)
 # clang-14 does not depend on its sanitizer / libFuzzer runtime: ask for it.
-test_packages=(clang libclang-rt-14-dev libbenchmark-dev)
+test_packages=(clang libclang-rt-14-dev libbenchmark-dev doxygen)
 demo_packages=(python3-matplotlib)
 
 install_packages() {
@@ -60,16 +63,23 @@ demo() {
          "'--plant ideal' runs the controller's own model"
 }
 
+# docs/Doxyfile has WARN_AS_ERROR=FAIL_ON_WARNINGS: every warning is printed,
+# then doxygen exits non-zero. Only the output directory is set here.
+api_docs() {
+  (cd "$here" && { cat docs/Doxyfile; echo "OUTPUT_DIRECTORY=$build/docs"; } | doxygen -)
+  echo "== API reference: $build/docs/html/index.html"
+}
+
 test_all() {
   install_packages "${packages[@]}" "${test_packages[@]}"
 
-  stage "1/4 GCC Release -Wall -Wextra -Werror: demo, examples, simulation tests, downstream use"
+  stage "1/5 GCC Release -Wall -Wextra -Werror: demo, examples, simulation tests, downstream use"
   CC=gcc CXX=g++ cmake -S "$here" -B "$build/ci-gcc" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
         -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_HEADER_CHECK=OFF "-DQUADCTL_TEST_AREAS=sim"
   cmake --build "$build/ci-gcc" -j"$jobs"
   (cd "$build/ci-gcc" && ctest --output-on-failure -j"$jobs")
 
-  stage "2/4 Clang Release -Wall -Wextra -Werror: unit tests, benchmarks, header checks"
+  stage "2/5 Clang Release -Wall -Wextra -Werror: unit tests, benchmarks, header checks"
   CC=clang CXX=clang++ cmake -S "$here" -B "$build/ci-clang" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
         -DQUADCTL_BUILD_SIMBODY_DEMO=OFF "-DQUADCTL_TEST_AREAS=$unit_areas;headers"
   cmake --build "$build/ci-clang" -j"$jobs"
@@ -77,7 +87,7 @@ test_all() {
 
   # -O0: half the compile time of -O1 under ASan, and the tests still take
   # about a minute (the 10^6-step planner test builds at -O1 regardless).
-  stage "3/4 Clang Debug + AddressSanitizer + UndefinedBehaviorSanitizer: unit tests"
+  stage "3/5 Clang Debug + AddressSanitizer + UndefinedBehaviorSanitizer: unit tests"
   CC=clang CXX=clang++ cmake -S "$here" -B "$build/ci-asan" -DCMAKE_BUILD_TYPE=Debug \
         "-DCMAKE_CXX_FLAGS_DEBUG=-O0 -gline-tables-only" -DQUADCTL_WERROR=ON -DQUADCTL_SANITIZE=ON \
         -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_BUILD_EXAMPLES=OFF -DQUADCTL_BUILD_SIMBODY_DEMO=OFF \
@@ -87,9 +97,11 @@ test_all() {
 
   local secs="${FUZZ_SECONDS:-30}"
   if [ "$secs" -gt 0 ]; then
-    stage "4/4 URDF loader fuzzer (libFuzzer + ASan + UBSan), ${secs} s"
+    stage "4/5 URDF loader fuzzer (libFuzzer + ASan + UBSan), ${secs} s"
     CXX=clang++ "$here/tests/fuzz/run_fuzz.sh" "$build/fuzz" "$secs"
   fi
+  stage "5/5 Doxygen API reference, warnings are errors"
+  api_docs
   stage "all test stages passed"
 }
 
@@ -97,5 +109,6 @@ case "${1:-}" in
   deps) install_packages "${packages[@]}" "${test_packages[@]}" "${demo_packages[@]}" ;;
   demo) demo ;;
   test) test_all ;;
-  *) echo "usage: $0 {demo|test|deps}" >&2; exit 2 ;;
+  docs) install_packages doxygen; api_docs ;;
+  *) echo "usage: $0 {demo|test|docs|deps}" >&2; exit 2 ;;
 esac
