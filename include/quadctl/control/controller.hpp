@@ -44,11 +44,11 @@ namespace quadctl::control {
 /// Measured state, per the convention of model.hpp.
 template <class ModelT>
 struct ControllerState {
-  typename ModelT::ConfigVector q = ModelT::ConfigVector::Zero();   ///< [p, quat xyzw, joints]
-  typename ModelT::TangentVector v = ModelT::TangentVector::Zero(); ///< [v world, w world, qd]
-  std::array<bool, ModelT::kLegs> contact{};                        ///< measured contact flags
+  typename ModelT::ConfigVector q = ModelT::ConfigVector::Zero();  ///< q = [p_base (m), quat xyzw base -> world, joints (rad)], world frame
+  typename ModelT::TangentVector v = ModelT::TangentVector::Zero();  ///< v = [v_base (m/s), omega (rad/s), both world (not Pinocchio's local frame, not the gyro's base frame) | qd (rad/s)]
+  std::array<bool, ModelT::kLegs> contact{};  ///< measured contact flags per foot (used per ControllerConfig::contact_source)
   std::array<double, ModelT::kLegs> swing_extension{};              ///< m, ContactSource::Estimated only
-  double time = 0.0;                                                ///< s
+  double time = 0.0;  ///< s, the state's time stamp
 };
 
 /// Operator command.
@@ -59,20 +59,23 @@ struct ControllerCommand {
   bool enable_walk = true;      ///< false: stand (gait forced to Stand)
 };
 
+/// One control tick of the paper's framework (Fig. 1; file comment): state and
+/// command in, the hybrid joint command (eqs. 59-61) out. Heap-free and noexcept
+/// in tick(); construct once, outside the control loop.
 template <class ModelT, class... ExtraTasks>
 class Controller {
  public:
-  static constexpr int kLegs = ModelT::kLegs;
-  static constexpr int nj = ModelT::nj;
-  using Config = ControllerConfig<ModelT>;
-  using State = ControllerState<ModelT>;
-  using Command = ControllerCommand;
-  using Output = JointCommand<nj>;
-  using Wbc = wbc::WholeBodyController<ModelT, ExtraTasks...>;
-  using Planner = planner::MotionPlanner<kLegs>;
-  using JointVector = typename ModelT::JointVector;
+  static constexpr int kLegs = ModelT::kLegs;  ///< legs
+  static constexpr int nj = ModelT::nj;  ///< joints
+  using Config = ControllerConfig<ModelT>;  ///< configuration (controller_config.hpp)
+  using State = ControllerState<ModelT>;  ///< measured state in
+  using Command = ControllerCommand;  ///< operator command
+  using Output = JointCommand<nj>;  ///< joint command out
+  using Wbc = wbc::WholeBodyController<ModelT, ExtraTasks...>;  ///< the whole-body controller it runs
+  using Planner = planner::MotionPlanner<kLegs>;  ///< the motion planner it runs
+  using JointVector = typename ModelT::JointVector;  ///< per joint
 
-  explicit Controller(const ModelT& model) : Controller(model, Config()) {}
+  explicit Controller(const ModelT& model) : Controller(model, Config()) {}  ///< With the defaults completed from the model (throws ConfigError if they do not fit it).
   /// cfg is completed from the model and validated (configureFromModel,
   /// controller_config.hpp): throws ConfigError naming a bad field.
   Controller(const ModelT& model, const Config& cfg)
@@ -111,24 +114,24 @@ class Controller {
     reset_planner_ = true;
   }
 
-  Config& config() { return cfg_; }
-  const Config& config() const { return cfg_; }
-  const Diagnostics<kLegs>& diagnostics() const { return diag_; }
-  const Output& output() const { return out_; }
-  Planner& planner() { return planner_; }
-  const Planner& planner() const { return planner_; }
-  const Wbc& wholeBodyController() const { return wbc_; }
+  Config& config() { return cfg_; }  ///< configuration: live fields apply at the next tick, the others need reconfigure()
+  const Config& config() const { return cfg_; }  ///< configuration
+  const Diagnostics<kLegs>& diagnostics() const { return diag_; }  ///< the last tick's diagnostics
+  const Output& output() const { return out_; }  ///< the last tick's command
+  Planner& planner() { return planner_; }  ///< the motion planner
+  const Planner& planner() const { return planner_; }  ///< the motion planner
+  const Wbc& wholeBodyController() const { return wbc_; }  ///< the whole-body controller (report() for per-level details)
   /// The i-th extra WBC task object (its parameters and state; its priority
   /// and weight are config().wbc.extra_tasks[i]).
   template <int I>
   auto& extraTask() {
     return wbc_.template extraTask<I>();
   }
-  const wbc::WbcReference<kLegs>& reference() const { return ref_; }
-  const Data<ModelT>& data() const { return data_; }
+  const wbc::WbcReference<kLegs>& reference() const { return ref_; }  ///< the last tick's WBC reference (world frame)
+  const Data<ModelT>& data() const { return data_; }  ///< the rigid-body terms of the last tick (computeAllTerms)
   /// Joint damping and Coulomb friction identified so far (joint_friction_estimator.hpp).
   const estimation::JointFrictionEstimator<ModelT>& frictionEstimator() const { return friction_; }
-  const ModelT& model() const { return model_; }
+  const ModelT& model() const { return model_; }  ///< the robot
 
  private:
   static Config configured(const ModelT& model, Config cfg) {
