@@ -28,19 +28,22 @@
 
 namespace quadctl::control {
 
+/// The hybrid joint command of eqs. 59-61, per joint in the order of model.hpp:
+/// the motor applies tau = kp (q_des - q) + kd (v_des - qd) + tau_ff.
 template <int Nj>
 struct JointCommand {
-  using JointVector = Eigen::Matrix<double, Nj, 1>;
-  JointVector q_des = JointVector::Zero();
-  JointVector v_des = JointVector::Zero();
-  JointVector tau_ff = JointVector::Zero();
-  JointVector kp = JointVector::Zero();
-  JointVector kd = JointVector::Zero();
+  using JointVector = Eigen::Matrix<double, Nj, 1>;  ///< per joint
+  JointVector q_des = JointVector::Zero();  ///< rad, desired joint angles (eq. 60)
+  JointVector v_des = JointVector::Zero();  ///< rad/s, desired joint rates (eq. 59)
+  JointVector tau_ff = JointVector::Zero();  ///< N m, feed-forward torque: tau* of eq. 32 plus friction compensation, within tau_max
+  JointVector kp = JointVector::Zero();  ///< N m/rad, position gain
+  JointVector kd = JointVector::Zero();  ///< N m s/rad, velocity gain
 
   /// Eq. 61 at the measured joint state.
   JointVector torque(const JointVector& q, const JointVector& qd) const {
     return kp.cwiseProduct(q_des - q) + kd.cwiseProduct(v_des - qd) + tau_ff;
   }
+  /// Every field finite (a command safe to send).
   bool allFinite() const {
     return q_des.allFinite() && v_des.allFinite() && tau_ff.allFinite() && kp.allFinite() && kd.allFinite();
   }
@@ -49,9 +52,10 @@ struct JointCommand {
 /// Gains of one leg's joints (k = 0 nearest the base: hip, thigh, calf on the A1).
 template <int JointsPerLeg>
 struct LegGains {
-  using Vec = Eigen::Matrix<double, JointsPerLeg, 1>;
-  Vec kp = Vec::Zero();
-  Vec kd = Vec::Zero();
+  using Vec = Eigen::Matrix<double, JointsPerLeg, 1>;  ///< one leg's joints
+  Vec kp = Vec::Zero();  ///< N m/rad per joint of the leg
+  Vec kd = Vec::Zero();  ///< N m s/rad per joint of the leg
+  /// The same kp (N m/rad) and kd (N m s/rad) on every joint of the leg.
   static LegGains constant(double kp, double kd) {
     LegGains g;
     g.kp.setConstant(kp);
@@ -67,9 +71,9 @@ struct LegGains {
 /// against model error between ticks; damping: Kp = 0, Kd only.
 template <int JointsPerLeg>
 struct JointGainConfig {
-  LegGains<JointsPerLeg> stance = LegGains<JointsPerLeg>::constant(0.0, 1.0);
-  LegGains<JointsPerLeg> swing = LegGains<JointsPerLeg>::constant(25.0, 1.0);
-  LegGains<JointsPerLeg> damping = LegGains<JointsPerLeg>::constant(0.0, 2.0);
+  LegGains<JointsPerLeg> stance = LegGains<JointsPerLeg>::constant(0.0, 1.0);  ///< legs in stance
+  LegGains<JointsPerLeg> swing = LegGains<JointsPerLeg>::constant(25.0, 1.0);  ///< legs in swing
+  LegGains<JointsPerLeg> damping = LegGains<JointsPerLeg>::constant(0.0, 2.0);  ///< the damping (safe) mode
   double friction_compensation = 1.0;  ///< c: fraction of the model's joint friction fed forward (0: off)
   double coulomb_velocity = 0.05;      ///< v_c, rad/s: width of the Coulomb term's tanh
 };
@@ -104,7 +108,7 @@ void referenceJointVelocity(const ModelT& model, const DataT& data, const RefT& 
 /// the reference joint velocity of the friction feed-forward
 /// (referenceJointVelocity); nullptr uses v_des. damping, coulomb: the
 /// joint friction to compensate (e.g. estimation/joint_friction_estimator.hpp);
-/// nullptr uses the model's <dynamics>.
+/// nullptr uses the model's `<dynamics>`.
 template <class ModelT>
 void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector& q,
                         const typename ModelT::TangentVector& v, const typename ModelT::TangentVector& vdot,
