@@ -4,6 +4,8 @@
 
 namespace quadctl::qp {
 
+/// Parameters of qp::Solver (dimensionless tolerances; defaults as recommended for
+/// quadctl's QPs).
 struct Settings {
   /// Cap on active-set changes (each constraint added or dropped by the dual
   /// active-set loop counts one, summed over warm attempt, cold fallback and
@@ -38,7 +40,7 @@ struct Settings {
   /// refinement_tol * (1 + |x|_inf): one pass for well-conditioned problems.
   /// 0 returns the plain regularised solution.
   int refinement_steps = 5;
-  double refinement_tol = 1e-13;
+  double refinement_tol = 1e-13;  ///< relative stop test of the refinement passes (see refinement_steps)
 
   /// A constraint normal n is treated as linearly dependent on the active set
   /// when the part of J'n outside the active range is below
