@@ -53,8 +53,8 @@ struct ControllerState {
 
 /// Operator command.
 struct ControllerCommand {
-  Vec3 lin_vel = Vec3::Zero();  ///< body frame (x forward, y left), m/s; z ignored
-  Vec3 ang_vel = Vec3::Zero();  ///< body frame, rad/s
+  Vec3 lin_vel = Vec3::Zero();  ///< m/s, heading frame (x forward, y left; = body frame when level); z ignored
+  Vec3 ang_vel = Vec3::Zero();  ///< rad/s, body frame (of the reference)
   std::optional<planner::GaitType> gait;  ///< force a gait; empty: chosen by speed
   bool enable_walk = true;      ///< false: stand (gait forced to Stand)
 };

@@ -33,8 +33,8 @@ struct MeasuredState {
 
 /// Operator / path-planner command.
 struct MotionCommand {
-  Vec3 v_cmd = Vec3::Zero();  ///< desired linear velocity, body frame (x forward, y left; z ignored)
-  Vec3 w_cmd = Vec3::Zero();  ///< desired angular velocity, body frame
+  Vec3 v_cmd = Vec3::Zero();  ///< m/s, desired linear velocity, heading frame (x forward, y left; = body frame when level, see body_reference.hpp); z ignored
+  Vec3 w_cmd = Vec3::Zero();  ///< rad/s, desired angular velocity, body frame (of the reference)
   std::optional<GaitType> gait;  ///< force this gait; empty: chosen by speed
 };
 
