@@ -47,7 +47,7 @@ struct ControllerState {
   typename ModelT::ConfigVector q = ModelT::ConfigVector::Zero();  ///< q = [p_base (m), quat xyzw base -> world, joints (rad)], world frame
   typename ModelT::TangentVector v = ModelT::TangentVector::Zero();  ///< v = [v_base (m/s), omega (rad/s), both world (not Pinocchio's local frame, not the gyro's base frame) | qd (rad/s)]
   std::array<bool, ModelT::kLegs> contact{};  ///< measured contact flags per foot (used per ControllerConfig::contact_source)
-  std::array<double, ModelT::kLegs> swing_extension{};              ///< m, ContactSource::Estimated only
+  std::array<double, ModelT::kLegs> swing_extension{};              ///< m, lowering of a late foot's reference below the planned foothold (ContactSource::Estimated only)
   double time = 0.0;  ///< s, the state's time stamp
 };
 
