@@ -11,11 +11,11 @@ namespace quadctl::planner {
 /// State estimate the planner runs on. World frame unless noted.
 template <int Legs>
 struct MeasuredState {
-  Vec3 com_pos = Vec3::Zero();    ///< CoM position
-  Vec3 com_vel = Vec3::Zero();    ///< CoM velocity
+  Vec3 com_pos = Vec3::Zero();  ///< m, CoM position
+  Vec3 com_vel = Vec3::Zero();  ///< m/s, CoM velocity
   Mat3 R = Mat3::Identity();      ///< base orientation, base -> world
-  Vec3 omega = Vec3::Zero();      ///< base angular velocity (world frame)
-  std::array<Vec3, Legs> foot_pos{};  ///< measured foot points (stance: moment arms; lift-off: swing start)
+  Vec3 omega = Vec3::Zero();  ///< rad/s, base angular velocity (world frame, as in v; not the gyro's base frame)
+  std::array<Vec3, Legs> foot_pos{};  ///< m, measured foot points (stance: moment arms; lift-off: swing start)
   /// Estimated wrench on the body that the planned forces do not explain,
   /// [force; moment about the CoM], world (control/disturbance_observer.hpp);
   /// the force QP asks the feet for the planned wrench minus this. Zero: none.
