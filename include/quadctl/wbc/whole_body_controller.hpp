@@ -71,7 +71,7 @@ struct WbcSummary {
   int qp_iterations = 0;      ///< active-set changes summed over all QPs
   int backtracks = 0;         ///< tentative levels re-solved as QPs (hierarchy.hpp)
   int failed_level = -1;      ///< first level that failed, -1: none
-  qp::Status failure_status = qp::Status::Optimal;  ///< why it failed (InvalidInput: a task overran its declared rows)
+  qp::Status failure_status = qp::Status::Optimal;  ///< why it failed (e.g. InvalidInput when a task overran its declared rows)
   bool hard_relaxed = false;  ///< the highest level needed the slacks of eq. 48 (QpSlack)
 };
 
