@@ -50,7 +50,7 @@ struct Diagnostics {
   SafetyReason reason = SafetyReason::None;   ///< the fault, or the most severe warning
   const char* reason_text = "none";  ///< toString(reason), a static string
   int fault_ticks = 0;                        ///< consecutive fault ticks
-  bool command_clamped = false;  ///< the command exceeded SafetyConfig's limits (or the body reference's) and was clamped
+  bool command_clamped = false;  ///< the command exceeded SafetyConfig's limits and was clamped (the planner's own limits: planner.command_clamped)
   bool command_rejected = false;              ///< non-finite command replaced by zero
   bool quaternion_renormalised = false;  ///< the state's quaternion was slightly non-unit and was normalised
   bool constraints_relaxed = false;           ///< priority-0 rows infeasible (eq. 48 slacks used)
