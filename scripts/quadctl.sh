@@ -66,8 +66,10 @@ demo() {
 # docs/Doxyfile has WARN_AS_ERROR=FAIL_ON_WARNINGS: every warning is printed,
 # then doxygen exits non-zero. Only the output directory is set here.
 api_docs() {
-  (cd "$here" && { cat docs/Doxyfile; echo "OUTPUT_DIRECTORY=$build/docs"; } | doxygen -)
-  echo "== API reference: $build/docs/html/index.html"
+  local out
+  out="$(mkdir -p "$build/docs" && cd "$build/docs" && pwd)"  # absolute: doxygen runs in $here
+  (cd "$here" && { cat docs/Doxyfile; echo "OUTPUT_DIRECTORY=$out"; } | doxygen -)
+  echo "== API reference: $out/html/index.html"
 }
 
 test_all() {
