@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "quadctl/planner/planner_all.hpp"
+#include "quadctl/planner/srb_simulator.hpp"
 
 using namespace quadctl;
 using namespace quadctl::planner;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "quadctl/control/controller.hpp"
@@ -42,7 +43,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "control_loop: %s\n", e.what());
     return 1;
   }
-  Ctl ctl(model);  // A1 defaults: Table 3 hierarchy, inscribed friction pyramid
+  // A1 defaults: Table 3 hierarchy, inscribed friction pyramid. On the heap,
+  // once: the fixed-size storage makes it ~470 KB, too much for a stack.
+  const auto owner = std::make_unique<Ctl>(model);
+  Ctl& ctl = *owner;
   const double dt = ctl.config().planner.dt;
 
   Ctl::State state;

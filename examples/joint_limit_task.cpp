@@ -8,9 +8,13 @@
 //      past what the range allows over the task's 50 ms look-ahead; with it
 //      at priority 1 (above the motion tasks) it does not, and the swing-foot
 //      task gives way;
-//   2. run inside the Controller for 400 ticks (a 0.4 m/s command on a held
-//      state, as in control_loop.cpp): the tick works as before, with the
-//      task's rows in the hierarchy every tick and no safe mode.
+//   2. run inside the Controller for 400 ticks with a 0.4 m/s command: the
+//      tick works as before, with the task's rows in the hierarchy every
+//      tick, no safe mode, and the gait the speed asks for (trot-walk).
+//      There is no simulator here, so the base is moved along the planner's
+//      reference (joints held): a state held in place falls 0.2 m behind
+//      the reference within 0.8 s, and the divergence monitor
+//      (control/divergence_monitor.hpp) then rightly forces the stand gait.
 //
 // Exit code 0 when all of that holds.
 #include <cmath>
@@ -102,13 +106,17 @@ int main(int argc, char** argv) {
       const auto& out = ctl.tick(state, command);
       safe += ctl.diagnostics().safe_mode || !out.allFinite();
       active += ctl.wholeBodyController().taskRows(kJl).rowsIn() == 12;
+      const Vec3 v_ref = ctl.planner().output().com_vel;  // the base follows the plan (see the top)
+      state.q.head<3>() += dt * v_ref;
+      state.v.head<3>() = v_ref;
     }
     const auto& dg = ctl.diagnostics();
-    std::printf("controller with the task: 400 ticks, gait %s, %d safe-mode ticks, task rows in %d ticks, %d levels, "
-                "tick %.1f us\n",
-                planner::gaitName(dg.gait), safe, active, dg.wbc.num_levels,
+    std::printf("controller with the task: 400 ticks, gait %s, divergence %s, %d safe-mode ticks, task rows in %d "
+                "ticks, %d levels, tick %.1f us\n",
+                planner::gaitName(dg.gait), control::toString(dg.divergence), safe, active, dg.wbc.num_levels,
                 dg.stage_us[static_cast<int>(control::Stage::Total)]);
-    ok = ok && safe == 0 && active == 400;
+    ok = ok && safe == 0 && active == 400 && dg.gait == planner::GaitType::TrotWalk &&
+         dg.divergence == control::DivergenceLevel::None;
   }
   std::printf("%s\n", ok ? "OK" : "FAILED");
   return ok ? 0 : 1;

@@ -195,6 +195,8 @@ TEST_CASE("config: every field is validated at construction with a message namin
       {"wbc.gains.com_kp/kd", [&](Cfg& c) { c.wbc.gains.com_kp[0] = nan; }},
       {"wbc.torque_limit_scale", [](Cfg& c) { c.wbc.torque_limit_scale = 1.5; }},
       {"wbc.mode", [](Cfg& c) { c.wbc.mode = static_cast<wbc::WbcMode>(5); }},
+      {"wbc.extra_tasks[1].weight", [&](Cfg& c) { c.wbc.extra_tasks[1] = {1, nan}; }},
+      {"wbc.extra_tasks[3].weight", [](Cfg& c) { c.wbc.extra_tasks[3].weight = -1.0; }},  // even while disabled
       {"gains.*.kp/kd", [](Cfg& c) { c.gains.swing.kd[1] = -2.0; }},
       {"disturbance.bandwidth", [](Cfg& c) { c.disturbance.bandwidth = -1.0; }},
       {"disturbance.bandwidth", [](Cfg& c) { c.disturbance.bandwidth = 600.0; }},  // K dt > 1: unstable

@@ -3,6 +3,7 @@
 // bad inputs and the safe mode, run-time reconfiguration.
 #include <doctest/doctest.h>
 
+#include <memory>
 #include <random>
 #include <string>
 
@@ -92,9 +93,18 @@ TEST_CASE("hybrid joint command, eqs. 59-61") {
   }
   CHECK(c.tau_ff[2] == m.tau_max[2]);
   CHECK(c.tau_ff[0] == 5.0);
-  // eq. 61 at the predicted state is the feed-forward plus the PD on the prediction error.
+  // Eq. 61 at the measured state: the feed-forward plus the PD on the
+  // one-tick prediction (q_des - q = qd dt + a dt^2 / 2, v_des - qd = a dt),
+  // written out here rather than through c's fields.
   const A1::JointVector t61 = c.torque(q.tail<12>(), v.tail<12>());
-  CHECK(t61.allFinite());
+  for (int i = 0; i < 12; ++i) {
+    const bool stance = (i / 3) % 2 == 0;
+    const double kp = stance ? 0.0 : 30.0, kd = stance ? 1.5 : 0.7;
+    const double ff = i == 2 ? m.tau_max[2] : 5.0;
+    CHECK(t61[i] == doctest::Approx(kp * (0.5 * dt - 1.5 * dt * dt) + kd * (-3.0 * dt) + ff).epsilon(1e-12));
+  }
+  // At the predicted state the PD terms vanish: eq. 61 is the feed-forward.
+  CHECK((c.torque(c.q_des, c.v_des) - c.tau_ff).cwiseAbs().maxCoeff() == 0.0);
 }
 
 TEST_CASE("controller: standing, normal ticks, forces carry the weight") {
@@ -333,4 +343,48 @@ TEST_CASE("controller: weights, priorities and the mode change at run time witho
   CHECK(ctl.wholeBodyController().report().tasks[static_cast<int>(wbc::TaskId::Posture)].priority == 2);
   CHECK(ctl.output().kp[0] == 5.0);
   CHECK(scope.allocations() == 0);
+}
+
+TEST_CASE("controller heap scope: a hierarchical slack QP (eq. 48) inside the tick") {
+  // Force tracking, contact motion and the torque limits all at priority 0,
+  // with 5 % of the torque: the planner's forces on fixed feet need more
+  // torque than allowed, so level 0 is solved with the slacks of eq. 48.
+  const A1& m = a1();
+  auto cfg = makeControllerConfig(m);
+  cfg.wbc.task(wbc::TaskId::ContactMotion).priority = 0;
+  cfg.wbc.task(wbc::TaskId::ContactForceRegularisation).priority = 0;
+  cfg.wbc.torque_limit_scale = 0.05;
+  Ctl ctl(m, cfg);
+  Ctl::State s = standingState(m);
+  Ctl::Command cmd;
+  for (int k = 0; k < 5; ++k) ctl.tick(s, cmd);  // warm up outside the scope
+  int relaxed = 0, ok = 0;
+  long allocs = 0;
+  {
+    quadctl_test::NoHeapScope scope;
+    for (int k = 0; k < 20; ++k) {
+      s.time += 0.002;
+      const auto& out = ctl.tick(s, cmd);
+      relaxed += ctl.diagnostics().wbc.hard_relaxed;
+      ok += ctl.diagnostics().wbc.success && bounded(m, out);
+    }
+    allocs = scope.allocations();
+  }
+  CHECK(allocs == 0);
+  CHECK(relaxed == 20);  // every tick took the slack path
+  CHECK(ok == 20);
+  CHECK((ctl.diagnostics().reason == SafetyReason::ConstraintsRelaxed));
+}
+
+TEST_CASE("controller size: one WBC solver, bounded storage (construct it once, off the stack)") {
+  // Every matrix is fixed-size, so the object is large: the README's pattern
+  // is std::make_unique or static storage, never a local in a loop or on a
+  // real-time thread's small stack. 692,304 bytes before issue 11's
+  // shrinking (both WBC solvers kept, two QR workspaces in the null-space
+  // step); 477,264 bytes after (GCC 12 / clang 14, x86-64).
+  CHECK(sizeof(Ctl) < 480u * 1024u);
+  // The WBC keeps only the solver of its mode (a variant, not both).
+  CHECK(sizeof(Ctl::Wbc) < sizeof(Ctl::Wbc::Hierarchy) + sizeof(Ctl::Wbc::Weighted));
+  auto heap = std::make_unique<Ctl>(a1());  // the documented pattern
+  CHECK(heap->tick(standingState(a1()), Ctl::Command()).allFinite());
 }

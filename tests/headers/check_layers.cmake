@@ -9,7 +9,7 @@ set(allowed_qp "math")
 set(allowed_io "model;spatial;math")
 set(allowed_estimation "dynamics;model;spatial;math")
 set(allowed_planner "qp;spatial;math")
-set(allowed_wbc "planner;qp;dynamics;model;spatial;math")
+set(allowed_wbc "qp;dynamics;model;spatial;math")  # not planner: the Controller translates
 set(allowed_control "wbc;planner;estimation;robot;qp;dynamics;model;spatial;math")
 file(GLOB_RECURSE headers ${INCLUDE_DIR}/*.hpp)
 set(errors 0)

@@ -7,6 +7,7 @@
 // (standing in for the whole-body controller's force tracking). Without it
 // the loop is exact and the errors are at round-off level, which tests little.
 #include "quadctl/planner/planner_all.hpp"
+#include "quadctl/planner/srb_simulator.hpp"
 #include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 namespace quadctl_test {

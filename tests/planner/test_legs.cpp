@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "quadctl/planner/planner_all.hpp"
+#include "quadctl/planner/srb_simulator.hpp"
 #include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
 
 using namespace quadctl;

@@ -1,5 +1,8 @@
 #include <doctest/doctest.h>
+#include <cmath>
+#include <limits>
 #include <random>
+#include "quadctl/spatial/friction_pyramid.hpp"
 #include "quadctl/spatial/inertia.hpp"
 #include "test_models.hpp"
 
@@ -132,4 +135,41 @@ TEST_CASE("spatial inertia: matrix form, transform and parallel-axis sum") {
   // Sum of inertias equals the sum of matrices.
   const Inertia J(1.5, randomVec(rng, 0.3), quadctl_test::randomInertiaTensor(rng, 0.05));
   CHECK(((I + J).matrix() - I.matrix() - J.matrix()).norm() < 1e-12);
+}
+
+TEST_CASE("friction pyramid: its rows, violation() and clip() describe the same set") {
+  const FrictionPyramid py{0.5, 2.0, 100.0};
+  Eigen::Matrix<double, FrictionPyramid::kRows, 3> C = Eigen::Matrix<double, FrictionPyramid::kRows, 3>::Zero();
+  Eigen::Matrix<double, FrictionPyramid::kRows, 1> lo, hi;
+  lo.setConstant(-std::numeric_limits<double>::infinity());
+  hi.setConstant(std::numeric_limits<double>::infinity());
+  py.writeRows(C, lo, hi, 0, 0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 f(60.0 * u(rng), 60.0 * u(rng), 60.0 + 70.0 * u(rng));
+    const Eigen::Matrix<double, FrictionPyramid::kRows, 1> c = C * f;
+    double row_violation = -std::numeric_limits<double>::infinity();
+    for (int r = 0; r < FrictionPyramid::kRows; ++r)
+      row_violation = std::max(row_violation, std::max(lo[r] - c[r], c[r] - hi[r]));
+    // Every face row is |f_t| - mu f_z (unit normal in f_t); the last f_z itself.
+    CHECK(row_violation == doctest::Approx(py.violation(f)).epsilon(1e-12));
+    CHECK(py.contains(f) == (std::abs(f.x()) <= 0.5 * f.z() && std::abs(f.y()) <= 0.5 * f.z() && f.z() >= 2.0 &&
+                             f.z() <= 100.0));
+    inside += py.contains(f);
+    const Vec3 p = py.clip(f);
+    CHECK(py.contains(p, 1e-12));
+    CHECK((py.clip(p) - p).norm() == 0.0);  // a projection: inside stays put
+    if (py.contains(f)) CHECK((p - f).norm() == 0.0);
+  }
+  CHECK(inside > 100);  // both sides of the boundary were sampled
+  CHECK(inside < 1900);
+  // Non-finite components: a finite point inside.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Vec3 p = py.clip(Vec3(nan, 1.0, nan));
+  CHECK(p.allFinite());
+  CHECK(py.contains(p));
+  CHECK(std::isnan(py.violation(Vec3(0.0, 0.0, nan))));
+  CHECK_FALSE(py.contains(Vec3(nan, 0.0, 10.0)));
 }

@@ -5,6 +5,7 @@
 // null space of priority 3, heap freedom.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "alloc_counter.hpp"
@@ -279,7 +280,7 @@ TEST_CASE("weighted mode on the A1: hard constraints hold, converges to the hier
   CHECK(worst.pyramid_excess < 1e-8);
 }
 
-TEST_CASE("the WBC solve is heap-free (hierarchical and weighted, 4, 2, 1 and 0 feet)") {
+TEST_CASE("the WBC solve is heap-free (hierarchical and weighted, 4, 2, 1 and 0 feet, QPs and slacks)") {
   const A1& m = a1();
   W w(m);
   Data<A1> d;
@@ -287,16 +288,99 @@ TEST_CASE("the WBC solve is heap-free (hierarchical and weighted, 4, 2, 1 and 0 
   A1::ConfigVector q;
   A1::TangentVector v;
   randomNearNominal(m, rng, q, v);
+  computeAllTerms(m, d, q, v);  // the references are built from these terms
+  // Three kinds of tick: (0) a nearby reference (closed form, no QP);
+  // (1) 20 times the offsets and forces (outside the pyramid and f_max: level
+  // QPs); (2) the same with the force tracking moved to priority 0, where
+  // it pulls against the pyramid: the slacks of eq. 48 (QpSlack; weighted:
+  // its hard rows are infeasible, the softened QP).
   for (int mode = 0; mode < 2; ++mode) {
-    w.config().mode = mode ? wbc::WbcMode::Weighted : wbc::WbcMode::Hierarchical;
-    for (const auto& stance : stanceSets()) {
-      auto ref = nearbyReference(m, d, stance, rng, 20.0);  // forces QPs and slacks too
-      quadctl_test::NoHeapScope scope;
-      computeAllTerms(m, d, q, v);
-      const bool ok = w.solve(d, q, v, ref).success;
-      const long n = scope.allocations();
-      CHECK(ok);
-      CHECK(n == 0);
+    int qp_solves[3] = {0, 0, 0}, slack_levels[3] = {0, 0, 0};
+    for (int kind = 0; kind < 3; ++kind) {
+      w.config() = wbc::WbcConfig<12>();
+      w.config().mode = mode ? wbc::WbcMode::Weighted : wbc::WbcMode::Hierarchical;
+      if (kind == 2) w.config().task(TaskId::ContactForceRegularisation).priority = 0;
+      for (const auto& stance : stanceSets()) {
+        CAPTURE(mode);
+        CAPTURE(kind);
+        auto ref = nearbyReference(m, d, stance, rng, kind > 0 ? 20.0 : 1.0);
+        if (kind > 0)
+          for (auto& f : ref.force) f *= 20.0;
+        quadctl_test::NoHeapScope scope;
+        computeAllTerms(m, d, q, v);
+        const bool ok = w.solve(d, q, v, ref).success;
+        const long n = scope.allocations();
+        CHECK(ok);
+        CHECK(n == 0);
+        const auto rep = w.report();  // outside the scope: report() is not part of the tick
+        qp_solves[kind] += rep.solver.qp_solves;
+        for (int p = 0; p < rep.solver.num_levels; ++p)
+          slack_levels[kind] += rep.solver.levels[p].status == wbc::LevelStatus::QpSlack;
+      }
     }
+    // What the scope covered, per kind (the weighted mode always solves one QP).
+    CAPTURE(mode);
+    if (mode == 0) CHECK(qp_solves[0] == 0);
+    CHECK(qp_solves[1] > 0);
+    CHECK(slack_levels[1] == 0);
+    CHECK(slack_levels[2] > 0);
   }
+}
+
+TEST_CASE("CoM and orientation gains act on the heading axes: unequal gains behave the same at yaw 0 and pi/2") {
+  // The same rolled, shifted stance seen at two headings: with the gains on
+  // world axes the roll error would meet ori_kp.x at yaw 0 and ori_kp.y at
+  // yaw pi/2 (and the lateral CoM error com_kp.y, then com_kp.x).
+  constexpr double kPi = 3.14159265358979323846;
+  const A1& m = a1();
+  W w(m);
+  w.config().gains.ori_kp = Vec3(150.0, 15.0, 60.0);
+  w.config().gains.ori_kd = Vec3(25.0, 5.0, 15.0);
+  w.config().gains.com_kp = Vec3(10.0, 80.0, 100.0);
+  w.config().gains.com_kd = Vec3(3.0, 18.0, 20.0);
+  Data<A1> d;
+  const std::array<bool, 4> all{true, true, true, true};
+  struct Seen {
+    A1::JointVector qdd;
+    Vec3 wdot_heading, acc_heading, b_ori_heading, b_com_heading;
+  };
+  auto solveAt = [&](double yaw) {
+    const Mat3 Rh = rotZ(yaw);
+    A1::ConfigVector q = nominalQ(m);
+    setBaseQuaternion<A1>(q, Quat(Rh * rotX(0.06) * rotY(-0.02)));
+    A1::TangentVector v = A1::TangentVector::Zero();
+    v.segment<3>(0) = Rh * Vec3(0.05, -0.1, 0.0);
+    v.segment<3>(3) = Rh * Vec3(0.3, -0.2, 0.1);
+    computeAllTerms(m, d, q, v);
+    wbc::WbcReference<4> ref;
+    ref.stance = all;
+    ref.com_pos = d.com + Rh * Vec3(0.01, 0.02, 0.0);
+    ref.R = Rh;
+    for (int l = 0; l < 4; ++l) {
+      ref.foot_pos[l] = d.foot_pos[l];
+      ref.force[l] = Vec3(0.0, 0.0, m.totalMass() * 9.81 / 4);
+    }
+    const auto& s = w.solve(d, q, v, ref);
+    REQUIRE(s.success);
+    Seen r;
+    r.qdd = s.vdot.tail<12>();
+    r.acc_heading = Rh.transpose() * s.vdot.head<3>();
+    r.wdot_heading = Rh.transpose() * s.vdot.segment<3>(3);
+    r.b_ori_heading = Rh.transpose() * w.task(TaskId::BaseOrientation).b;
+    r.b_com_heading = Rh.transpose() * (w.task(TaskId::ComPosition).b + d.com_Jdotv);
+    return r;
+  };
+  const Seen a = solveAt(0.0), b = solveAt(0.5 * kPi), c = solveAt(-2.5);
+  for (const Seen* o : {&b, &c}) {
+    CHECK((o->b_ori_heading - a.b_ori_heading).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((o->b_com_heading - a.b_com_heading).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((o->qdd - a.qdd).cwiseAbs().maxCoeff() < 1e-7);
+    CHECK((o->wdot_heading - a.wdot_heading).cwiseAbs().maxCoeff() < 1e-7);
+    CHECK((o->acc_heading - a.acc_heading).cwiseAbs().maxCoeff() < 1e-7);
+  }
+  // The gains matter here (the check is not vacuous): equal gains give another answer.
+  w.config().gains = wbc::WbcGains();
+  const Seen e = solveAt(0.0);
+  CHECK((e.b_ori_heading - a.b_ori_heading).cwiseAbs().maxCoeff() > 1.0);
+  CHECK((e.wdot_heading - a.wdot_heading).cwiseAbs().maxCoeff() > 1e-3);
 }

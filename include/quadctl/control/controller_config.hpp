@@ -363,25 +363,34 @@ bool nonnegAll(const V& v, double& bad) {
     }
   return true;
 }
+/// The issue of one bad field (the validators' common exit).
+inline ConfigIssue fail(const char* field, const char* rule, double value) {
+  ConfigIssue e;
+  e.field = field;
+  e.rule = rule;
+  e.value = value;
+  return e;
+}
 }  // namespace config_detail
 
 /// The fields read every tick (wbc, gains, safety, contact_source); no heap.
 template <class ModelT>
 ConfigIssue validateLiveConfig(const ControllerConfig<ModelT>& c) {
   using namespace config_detail;
-  ConfigIssue e;
   double bad = 0.0;
-  auto fail = [&](const char* f, const char* r, double v) {
-    e.field = f;
-    e.rule = r;
-    e.value = v;
-    return e;
-  };
   const auto& w = c.wbc;
   if (!(w.mode == wbc::WbcMode::Hierarchical || w.mode == wbc::WbcMode::Weighted))
     return fail("wbc.mode", "Hierarchical or Weighted", static_cast<int>(w.mode));
   for (const auto& t : w.tasks)
     if (!nonneg(t.weight)) return fail("wbc.tasks[].weight", "finite and >= 0", t.weight);
+  // The extra task types' settings (task_context.hpp), named by index: a
+  // bad weight would otherwise switch the user's task off without a word.
+  static constexpr const char* kExtraWeight[] = {"wbc.extra_tasks[0].weight", "wbc.extra_tasks[1].weight",
+                                                 "wbc.extra_tasks[2].weight", "wbc.extra_tasks[3].weight"};
+  static_assert(sizeof(kExtraWeight) / sizeof(kExtraWeight[0]) == static_cast<std::size_t>(wbc::kMaxExtraTasks),
+                "one name per extra task");
+  for (int i = 0; i < wbc::kMaxExtraTasks; ++i)
+    if (!nonneg(w.extra_tasks[i].weight)) return fail(kExtraWeight[i], "finite and >= 0", w.extra_tasks[i].weight);
   const auto& g = w.gains;
   if (!nonnegAll(g.com_kp, bad) || !nonnegAll(g.com_kd, bad)) return fail("wbc.gains.com_kp/kd", "finite and >= 0", bad);
   if (!nonnegAll(g.ori_kp, bad) || !nonnegAll(g.ori_kd, bad)) return fail("wbc.gains.ori_kp/kd", "finite and >= 0", bad);
@@ -437,21 +446,14 @@ ConfigIssue validateLiveConfig(const ControllerConfig<ModelT>& c) {
   if (!(c.contact_source == ContactSource::Planned || c.contact_source == ContactSource::PlannedAndMeasured ||
         c.contact_source == ContactSource::Estimated))
     return fail("contact_source", "a ContactSource", static_cast<int>(c.contact_source));
-  return e;
+  return ConfigIssue();
 }
 
 /// Every field: the inputs, the derived values, the planner, then the live fields.
 template <class ModelT>
 ConfigIssue validateConfig(const ControllerConfig<ModelT>& c) {
   using namespace config_detail;
-  ConfigIssue e;
   double bad = 0.0;
-  auto fail = [&](const char* f, const char* r, double v) {
-    e.field = f;
-    e.rule = r;
-    e.value = v;
-    return e;
-  };
   if (!(pos(c.dt) && c.dt <= 0.1)) return fail("dt", "in (0, 0.1] s", c.dt);
   if (!std::isfinite(c.ground_height)) return fail("ground_height", "finite", c.ground_height);
   if (!pos(c.friction_mu)) return fail("friction_mu", "finite and > 0", c.friction_mu);

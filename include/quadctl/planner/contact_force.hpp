@@ -32,6 +32,7 @@
 #include "quadctl/planner/body_reference.hpp"
 #include "quadctl/planner/state.hpp"
 #include "quadctl/qp/qp.hpp"
+#include "quadctl/spatial/friction_pyramid.hpp"
 
 namespace quadctl::planner {
 
@@ -141,7 +142,7 @@ template <int Legs>
 class ContactForcePlanner {
  public:
   static constexpr int kN = 3 * Legs;  ///< QP variables: a 3-D force per foot
-  static constexpr int kMIn = 5 * Legs;  ///< QP inequality rows: the pyramid and normal-force rows per foot
+  static constexpr int kMIn = FrictionPyramid::kRows * Legs;  ///< QP inequality rows: the pyramid and normal-force rows per foot
   // No equality rows (resized to 0), but MEqMax = 2: a 0 bound trips an Eigen
   // assert (zero-size storage) and 1 is rejected for column-major 1 x N storage.
   using QpSolver = qp::Solver<kN, 2, kMIn>;  ///< the dense QP solver
@@ -171,14 +172,10 @@ class ContactForcePlanner {
   const Result& compute(const MeasuredState<Legs>& m, const BodyReferenceState& d, const std::array<bool, Legs>& stance,
                         double dt);
 
+  /// The pyramid and normal-force bounds of the parameters (eq. 26).
+  FrictionPyramid pyramid() const { return FrictionPyramid{p_.mu, p_.f_min, p_.f_max}; }
   /// Project f into the pyramid and the normal-force bounds.
-  Vec3 clip(const Vec3& f) const {
-    const double fz = std::clamp(std::isfinite(f.z()) ? f.z() : p_.f_min, p_.f_min, p_.f_max);
-    const double t = p_.mu * fz;
-    const double fx = std::isfinite(f.x()) ? std::clamp(f.x(), -t, t) : 0.0;
-    const double fy = std::isfinite(f.y()) ? std::clamp(f.y(), -t, t) : 0.0;
-    return Vec3(fx, fy, fz);
-  }
+  Vec3 clip(const Vec3& f) const { return pyramid().clip(f); }
 
   const Result& result() const { return res_; }  ///< the last compute()'s result
   const ContactForceParams& params() const { return p_; }  ///< settings
@@ -196,7 +193,7 @@ class ContactForcePlanner {
   // diagonal Q applies on heading axes; H = A^T Q A + R I, g = -A^T Q b.
   void buildProblem(const MeasuredState<Legs>& m, const Vec6& a_des, int ns) {
     const int n = 3 * ns;
-    prob_.resize(n, 0, 5 * ns);
+    prob_.resize(n, 0, FrictionPyramid::kRows * ns);
     const Mat3 Rh = rotZ(yawOf(m.R));
     const Mat3 IwInv = m.R * p_.body.inertia.inverse() * m.R.transpose();
     const Mat3 Iw = m.R * p_.body.inertia * m.R.transpose();
@@ -221,24 +218,8 @@ class ContactForcePlanner {
     prob_.H.noalias() = B.leftCols(n).transpose().lazyProduct(B.leftCols(n));  // small: no GEMM blocking
     prob_.H.diagonal().array() += p_.R;
     prob_.g.noalias() = -(B.leftCols(n).transpose() * sq.cwiseProduct(b));
-    for (int j = 0; j < ns; ++j) {
-      const int r0 = 5 * j, c0 = 3 * j;
-      prob_.C(r0 + 0, c0 + 0) = 1.0;  // f_x - mu f_z <= 0
-      prob_.C(r0 + 0, c0 + 2) = -p_.mu;
-      prob_.u(r0 + 0) = 0.0;
-      prob_.C(r0 + 1, c0 + 0) = 1.0;  // f_x + mu f_z >= 0
-      prob_.C(r0 + 1, c0 + 2) = p_.mu;
-      prob_.l(r0 + 1) = 0.0;
-      prob_.C(r0 + 2, c0 + 1) = 1.0;  // f_y
-      prob_.C(r0 + 2, c0 + 2) = -p_.mu;
-      prob_.u(r0 + 2) = 0.0;
-      prob_.C(r0 + 3, c0 + 1) = 1.0;
-      prob_.C(r0 + 3, c0 + 2) = p_.mu;
-      prob_.l(r0 + 3) = 0.0;
-      prob_.C(r0 + 4, c0 + 2) = 1.0;  // f_min <= f_z <= f_max
-      prob_.l(r0 + 4) = p_.f_min;
-      prob_.u(r0 + 4) = p_.f_max;
-    }
+    const FrictionPyramid py = pyramid();
+    for (int j = 0; j < ns; ++j) py.writeRows(prob_.C, prob_.l, prob_.u, FrictionPyramid::kRows * j, 3 * j);
   }
 
   void fallback(const std::array<bool, Legs>& stance, int ns) {

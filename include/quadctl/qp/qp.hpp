@@ -5,3 +5,4 @@
 #include "quadctl/qp/problem.hpp"
 #include "quadctl/qp/result.hpp"
 #include "quadctl/qp/dense_solver.hpp"
+#include "quadctl/qp/warm_start.hpp"

@@ -73,11 +73,14 @@ struct TaskSetting {
 /// (task_set.hpp); their settings are WbcConfig::extra_tasks.
 inline constexpr int kMaxExtraTasks = 4;
 
-/// Gains of the motion tasks (acceleration units: 1/s^2, 1/s).
+/// Gains of the motion tasks (acceleration units: 1/s^2, 1/s). The CoM and
+/// orientation gains are on the heading axes (x forward, y left, z up of
+/// Rz(base yaw); roll, pitch, yaw), as the planner's (tasks.hpp
+/// HeadingAxesGain); the swing feet's on world axes.
 struct WbcGains {
   Vec3 com_kp = Vec3(60.0, 60.0, 100.0);   ///< eq. 43 (the planner's forces carry the feed-forward)
   Vec3 com_kd = Vec3(15.0, 15.0, 20.0);  ///< 1/s, eq. 43 damping, axes as com_kp
-  Vec3 ori_kp = Vec3(100.0, 100.0, 60.0);  ///< eq. 46, world frame
+  Vec3 ori_kp = Vec3(100.0, 100.0, 60.0);  ///< eq. 46
   Vec3 ori_kd = Vec3(20.0, 20.0, 15.0);  ///< 1/s, eq. 46 damping, axes as ori_kp
   Vec3 swing_kp = Vec3(400.0, 400.0, 400.0);  ///< eq. 43 on the swing feet (omega_n 20 rad/s)
   Vec3 swing_kd = Vec3(40.0, 40.0, 40.0);     ///< critically damped

@@ -51,6 +51,7 @@
 #include <cmath>
 
 #include "quadctl/qp/qp.hpp"
+#include "quadctl/qp/warm_start.hpp"
 #include "quadctl/wbc/null_space.hpp"
 #include "quadctl/wbc/task.hpp"
 
@@ -441,41 +442,32 @@ class HierarchicalSolver {
     Hu_.noalias() = B_.transpose() * B_;
     gu_.noalias() = -(B_.transpose() * rhs_);
 
-    bool need_slack = false;
-    if (true) {  // hard attempt
-      prob_.resize(r, 0, nrows);
-      prob_.H = Hu_;
-      prob_.g = gu_;
-      prob_.C = GZ_;
-      for (int i = 0; i < nrows; ++i) {
-        prob_.l[i] = glo_[i] - Gz0_[i];
-        prob_.u[i] = ghi_[i] - Gz0_[i];
+    // Hard attempt: the own rows without slack.
+    prob_.resize(r, 0, nrows);
+    prob_.H = Hu_;
+    prob_.g = gu_;
+    prob_.C = GZ_;
+    for (int i = 0; i < nrows; ++i) {
+      prob_.l[i] = glo_[i] - Gz0_[i];
+      prob_.u[i] = ghi_[i] - Gz0_[i];
+    }
+    const qp::Status hard = runQp(p, 0);
+    rep.qp_status = hard;
+    if (hard == qp::Status::Optimal) {
+      if (!ownRowsBind(own0, nrows, r)) {
+        u_ = res_.x.head(r);
+        accept(p, own0, k, r);
+        rep.status = LevelStatus::QpHard;
+        return Step::Ok;
       }
-      const qp::Status s = runQp(p, 0);
-      rep.qp_status = s;
-      if (s == qp::Status::Optimal) {
-        double gscale = 1.0;
-        gscale = std::max(gscale, gu_.cwiseAbs().maxCoeff());
-        const BoundedVector<NZ> Hx = Hu_ * res_.x.head(r);
-        gscale = std::max(gscale, Hx.cwiseAbs().maxCoeff());
-        for (int i = own0; i < nrows && !need_slack; ++i)
-          if (std::abs(res_.z[i]) * GZ_.row(i).norm() > settings.multiplier_tolerance * gscale) need_slack = true;
-        if (!need_slack) {
-          u_ = res_.x.head(r);
-          accept(p, own0, k, r);
-          rep.status = LevelStatus::QpHard;
-          return Step::Ok;
-        }
-      } else if (s == qp::Status::Infeasible) {
-        if (k == 0) {
-          rep.status = LevelStatus::Failed;
-          return tentative_above ? Step::Backtrack : Step::Fail;
-        }
-        need_slack = true;
-      } else {
+    } else if (hard == qp::Status::Infeasible) {
+      if (k == 0) {
         rep.status = LevelStatus::Failed;
-        return Step::Fail;
+        return tentative_above ? Step::Backtrack : Step::Fail;
       }
+    } else {
+      rep.status = LevelStatus::Failed;
+      return Step::Fail;
     }
     // Slack QP: x = [u; s], own row j -> C u - s <= hi', C u + s >= lo'.
     int rows = own0;
@@ -518,25 +510,26 @@ class HierarchicalSolver {
     return Step::Fail;
   }
 
+  // After an optimal hard QP: does a multiplier of the level's own rows
+  // (own0..nrows) matter? Then the slack optimum of eq. 56 differs from the
+  // hard one and the slack QP is needed.
+  bool ownRowsBind(int own0, int nrows, int r) const {
+    double gscale = 1.0;
+    gscale = std::max(gscale, gu_.cwiseAbs().maxCoeff());
+    const BoundedVector<NZ> Hx = Hu_ * res_.x.head(r);
+    gscale = std::max(gscale, Hx.cwiseAbs().maxCoeff());
+    for (int i = own0; i < nrows; ++i)
+      if (std::abs(res_.z[i]) * GZ_.row(i).norm() > settings.multiplier_tolerance * gscale) return true;
+    return false;
+  }
+
   qp::Status runQp(int p, int variant) {
     solver_.settings = settings.qp;
-    WarmStart& w = warm_[p][variant];
-    if (settings.qp.warm_start && w.valid && w.sig == sig_ && w.n == prob_.n() && w.min == prob_.min())
-      solver_.setWarmStart(w.active, w.min);
-    else
-      solver_.resetWarmStart();
-    const qp::Status s = solver_.solve(prob_, res_);
+    const qp::Status s = warm_[p][variant].solve(solver_, prob_, res_, sig_);
     LevelReport& rep = report_.levels[p];
     rep.qp_iterations += res_.iterations;
     ++rep.qp_solves;
     ++report_.qp_solves;
-    w.valid = s == qp::Status::Optimal;
-    if (w.valid) {
-      w.sig = sig_;
-      w.n = prob_.n();
-      w.min = prob_.min();
-      w.active = res_.active;
-    }
     return s;
   }
 
@@ -611,13 +604,6 @@ class HierarchicalSolver {
     return false;
   }
 
-  struct WarmStart {
-    bool valid = false;
-    unsigned sig = 0;
-    int n = 0, min = 0;
-    std::array<signed char, kQpIn> active{};
-  };
-
   Report report_;
   unsigned sig_ = 0;
   int n_ = 0;
@@ -650,7 +636,7 @@ class HierarchicalSolver {
   QpProblem prob_;
   QpResult res_;
   QpSolver solver_;
-  std::array<std::array<WarmStart, 2>, MaxTasks> warm_{};
+  std::array<std::array<qp::WarmStartMemory<kQpIn>, 2>, MaxTasks> warm_{};  // hard and slack QP of each level
 };
 
 template <int NZ, int EqMax, int InMax, int MaxTasks, int LevelEqMax, int InTotalMax>

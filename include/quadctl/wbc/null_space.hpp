@@ -63,8 +63,8 @@ class NullSpaceDecomposition {
     tall_full_rank_ = false;
     if (m_ == 0 || r_ == 0) return;
     if (m_ > r_) {
-      tall_.compute(B, tol_abs);
-      if (tall_.rank() == r_) {
+      second_.compute(B, tol_abs);
+      if (second_.rank() == r_) {
         tall_full_rank_ = true;
         rank_ = r_;
         return;
@@ -114,9 +114,9 @@ class NullSpaceDecomposition {
     if (tall_full_rank_) {
       // B P = Q R, full column rank: u = P R^-1 (Q^T rhs)_{0:r}.
       c_ = rhs;
-      tall_.applyQt(c_);
-      backSubstitute(tall_, r_, c_);
-      for (int i = 0; i < r_; ++i) u[tall_.perm(i)] = c_[i];
+      second_.applyQt(c_);
+      backSubstitute(second_, r_, c_);
+      for (int i = 0; i < r_; ++i) u[second_.perm(i)] = c_[i];
       return;
     }
     // B^T P = Q R: R_k^T y = P^T rhs, u = Q [y; 0].
@@ -135,11 +135,11 @@ class NullSpaceDecomposition {
       K_.setZero(m_, rank_);
       for (int i = 0; i < rank_; ++i)
         for (int j = i; j < m_; ++j) K_(j, i) = wide_.R(i, j);
-      ls_.compute(K_, 0.0);
-      ls_.applyQt(c_);
-      const int kk = ls_.rank();
-      backSubstitute(ls_, kk, c_);
-      for (int i = 0; i < kk; ++i) u[ls_.perm(i)] = c_[i];
+      second_.compute(K_, 0.0);
+      second_.applyQt(c_);
+      const int kk = second_.rank();
+      backSubstitute(second_, kk, c_);
+      for (int i = 0; i < kk; ++i) u[second_.perm(i)] = c_[i];
     }
     wide_.applyQ(u);  // u = H_0 ... H_{k-1} [y; 0]
   }
@@ -157,8 +157,10 @@ class NullSpaceDecomposition {
   int m_ = 0, r_ = 0, rank_ = 0;
   bool tall_full_rank_ = false;
   PivotedQR<ColsMax, RowsMax> wide_;  // B^T: r x m
-  PivotedQR<RowsMax, ColsMax> tall_;  // B: m x r (m > r)
-  PivotedQR<RowsMax, ColsMax> ls_;    // R_k^T: m x k
+  // B itself (m x r, m > r) in compute(), or K = R_k^T (m x k) in solve():
+  // one object, since K is factorised only when B was not of full column
+  // rank, and B's factors are then no longer needed (saves RowsMax x ColsMax).
+  PivotedQR<RowsMax, ColsMax> second_;
   BoundedMatrix<RowsMax, ColsMax> K_;
   BoundedMatrix<ColsMax, ColsMax> work_;
   BoundedVector<(RowsMax > ColsMax ? RowsMax : ColsMax)> c_;

@@ -11,9 +11,11 @@
 // written in world x, y, z).
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "quadctl/model/data.hpp"
+#include "quadctl/spatial/friction_pyramid.hpp"
 #include "quadctl/wbc/contact_set.hpp"
 #include "quadctl/wbc/task.hpp"
 #include "quadctl/wbc/task_context.hpp"
@@ -49,29 +51,15 @@ void torqueLimitTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const ty
   t.upper = tau_max - d.h.template tail<nj>();
 }
 
-/// Contact force limits, eq. 37 with the pyramid of eq. 26 per stance foot:
+/// Contact force limits, eq. 37 with the pyramid of eq. 26 per stance foot
+/// (spatial/friction_pyramid.hpp, the planner's rows too):
 ///   |f_x| <= mu f_z, |f_y| <= mu f_z (four one-sided rows), f_min <= f_z <= f_max.
 template <class TaskT, int Legs>
 void contactForceLimitTask(int nv, const ContactSet<Legs>& cs, double mu, double f_min, double f_max, TaskT& t) {
-  t.resize(cs.numVariables(nv), 0, 5 * cs.count);
-  for (int k = 0; k < cs.count; ++k) {
-    const int r = 5 * k, c = nv + 3 * k;
-    t.C(r + 0, c + 0) = 1.0;  // f_x - mu f_z <= 0
-    t.C(r + 0, c + 2) = -mu;
-    t.upper[r + 0] = 0.0;
-    t.C(r + 1, c + 0) = -1.0;  // -f_x - mu f_z <= 0
-    t.C(r + 1, c + 2) = -mu;
-    t.upper[r + 1] = 0.0;
-    t.C(r + 2, c + 1) = 1.0;  // f_y - mu f_z <= 0
-    t.C(r + 2, c + 2) = -mu;
-    t.upper[r + 2] = 0.0;
-    t.C(r + 3, c + 1) = -1.0;  // -f_y - mu f_z <= 0
-    t.C(r + 3, c + 2) = -mu;
-    t.upper[r + 3] = 0.0;
-    t.C(r + 4, c + 2) = 1.0;  // f_min <= f_z <= f_max
-    t.lower[r + 4] = f_min;
-    t.upper[r + 4] = f_max;
-  }
+  constexpr int k = FrictionPyramid::kRows;
+  t.resize(cs.numVariables(nv), 0, k * cs.count);
+  const FrictionPyramid py{mu, f_min, f_max};
+  for (int j = 0; j < cs.count; ++j) py.writeRows(t.C, t.lower, t.upper, k * j, nv + 3 * j);
 }
 
 // ---- motion and force tasks ----------------------------------------------------
@@ -98,24 +86,54 @@ void contactForceRegularisationTask(int nv, const ContactSet<Legs>& cs, const st
   }
 }
 
-/// Cartesian position rows, eqs. 41-43, written at `row`:
+/// A diagonal gain on world axes: k o e.
+struct WorldAxesGain {
+  Vec3 operator()(const Vec3& k, const Vec3& e) const { return k.cwiseProduct(e); }
+};
+
+/// A diagonal gain on the heading axes (x forward, y left, z up of
+/// Rz(psi), psi the yaw of the measured base R), as the planner's eq. 27
+/// gains (contact_force.hpp), so that unequal roll / pitch (or x / y) gains
+/// act about the walking direction whatever the yaw:
+///   Rz diag(k) Rz^T e = [kbar e_xy + kdif [cos 2psi, sin 2psi; sin 2psi, -cos 2psi] e_xy;  k_z e_z]
+/// with kbar = (k_x + k_y) / 2, kdif = (k_x - k_y) / 2. Written so, equal
+/// x / y gains give exactly k o e (kdif = 0), bit for bit the world-axis gain.
+struct HeadingAxesGain {
+  double cos2 = 1.0, sin2 = 0.0;  ///< cos 2 psi, sin 2 psi
+  explicit HeadingAxesGain(const Mat3& R) {
+    const double h = std::hypot(R(0, 0), R(1, 0));
+    const double c = h > 0.0 ? R(0, 0) / h : 1.0, s = h > 0.0 ? R(1, 0) / h : 0.0;  // yaw undefined at +-90 deg pitch
+    cos2 = c * c - s * s;
+    sin2 = 2.0 * c * s;
+  }
+  Vec3 operator()(const Vec3& k, const Vec3& e) const {
+    const double kbar = 0.5 * (k.x() + k.y()), kdif = 0.5 * (k.x() - k.y());
+    return Vec3(kbar * e.x() + kdif * (cos2 * e.x() + sin2 * e.y()), kbar * e.y() + kdif * (sin2 * e.x() - cos2 * e.y()),
+                k.z() * e.z());
+  }
+};
+
+/// Cartesian position rows, eqs. 41-43, written at `row`, the gains applied
+/// by `gain` (WorldAxesGain or HeadingAxesGain):
 ///   A = [J, 0],  b = a_ref + Kp (p_ref - p) + Kd (v_ref - Jv) - Jdot v.
-template <class TaskT, class Jac>
+template <class TaskT, class Jac, class Gain>
 void cartesianPositionRows(TaskT& t, int row, const Jac& J, const Vec3& Jdotv, const Vec3& p, const Vec3& v,
-                           const Vec3& p_ref, const Vec3& v_ref, const Vec3& a_ref, const Vec3& kp, const Vec3& kd) {
+                           const Vec3& p_ref, const Vec3& v_ref, const Vec3& a_ref, const Gain& gain, const Vec3& kp,
+                           const Vec3& kd) {
   t.A.template block<3, Jac::ColsAtCompileTime>(row, 0) = J;
-  t.b.template segment<3>(row) = a_ref + kp.cwiseProduct(p_ref - p) + kd.cwiseProduct(v_ref - v) - Jdotv;
+  t.b.template segment<3>(row) = a_ref + gain(kp, p_ref - p) + gain(kd, v_ref - v) - Jdotv;
 }
 
-/// CoM position task (eqs. 41-43 on the centre of mass).
+/// CoM position task (eqs. 41-43 on the centre of mass), gains on the heading axes.
 template <class ModelT, class TaskT, int Legs>
 void comPositionTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const Vec3& p_ref, const Vec3& v_ref,
                      const Vec3& a_ref, const Vec3& kp, const Vec3& kd, TaskT& t) {
   t.resize(cs.numVariables(ModelT::nv), 3, 0);
-  cartesianPositionRows(t, 0, d.J_com, d.com_Jdotv, d.com, d.com_vel, p_ref, v_ref, a_ref, kp, kd);
+  cartesianPositionRows(t, 0, d.J_com, d.com_Jdotv, d.com, d.com_vel, p_ref, v_ref, a_ref, HeadingAxesGain(d.oMb.R),
+                        kp, kd);
 }
 
-/// Swing foot position task (eqs. 41-43), 3 rows per swing foot.
+/// Swing foot position task (eqs. 41-43), 3 rows per swing foot, gains on world axes.
 template <class ModelT, class TaskT, int Legs>
 void swingFootTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const std::array<Vec3, std::size_t(Legs)>& p_ref,
                    const std::array<Vec3, std::size_t(Legs)>& v_ref, const std::array<Vec3, std::size_t(Legs)>& a_ref, const Vec3& kp,
@@ -125,13 +143,14 @@ void swingFootTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const std:
   for (int l = 0; l < Legs; ++l) {
     if (cs.stance[l]) continue;
     cartesianPositionRows(t, row, d.J_foot[l], d.foot_Jdotv[l], d.foot_pos[l], d.foot_vel[l], p_ref[l], v_ref[l],
-                          a_ref[l], kp, kd);
+                          a_ref[l], WorldAxesGain(), kp, kd);
     row += 3;
   }
 }
 
 /// Base orientation, eqs. 44-46. With the world angular velocity in v,
-/// J_ori = [0 I 0] and Jdot_ori v = 0; the error is in the world frame:
+/// J_ori = [0 I 0] and Jdot_ori v = 0; the error is in the world frame, the
+/// gains on the heading axes (HeadingAxesGain):
 ///   b = wdot_ref + Kp R Log(R^T R_ref) + Kd (w_ref - w).
 template <class ModelT, class TaskT, int Legs>
 void baseOrientationTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, const typename ModelT::TangentVector& v,
@@ -140,8 +159,9 @@ void baseOrientationTask(const Data<ModelT>& d, const ContactSet<Legs>& cs, cons
   t.resize(cs.numVariables(ModelT::nv), 3, 0);
   t.A.template block<3, 3>(0, 3).setIdentity();
   const Mat3& R = d.oMb.R;
+  const HeadingAxesGain gain(R);
   const Vec3 e = R * logSO3(R.transpose() * R_ref);
-  t.b.template segment<3>(0) = wdot_ref + kp.cwiseProduct(e) + kd.cwiseProduct(w_ref - v.template segment<3>(3));
+  t.b.template segment<3>(0) = wdot_ref + gain(kp, e) + gain(kd, Vec3(w_ref - v.template segment<3>(3)));
 }
 
 /// Minimum motion / nominal posture, eq. 47: joint accelerations
@@ -196,7 +216,7 @@ struct ContactForceLimits {
   static constexpr TaskId kId = TaskId::ContactForceLimits;  ///< its TaskId (index in WbcConfig::tasks)
   static constexpr const char* kName = toString(kId);  ///< name in reports
   ///@{
-  static constexpr int kRowsEq = 0, kRowsIn = 5 * ModelT::kLegs;  ///< most equality / inequality rows it writes
+  static constexpr int kRowsEq = 0, kRowsIn = FrictionPyramid::kRows * ModelT::kLegs;  ///< most equality / inequality rows it writes
   ///@}
   /// Write this tick's rows on z (contract: task_context.hpp).
   template <class Rows>

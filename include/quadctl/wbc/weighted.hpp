@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "quadctl/qp/qp.hpp"
+#include "quadctl/qp/warm_start.hpp"
 #include "quadctl/wbc/hierarchy.hpp"
 #include "quadctl/wbc/task.hpp"
 
@@ -125,20 +126,7 @@ class WeightedSolver {
     // Exact symmetry (the solver checks it).
     prob_.H = (0.5 * (prob_.H + prob_.H.transpose())).eval();
     solver_.settings = settings.qp;
-    const int variant = soften_hard ? 1 : 0;
-    WarmStart& w = warm_[variant];
-    if (settings.qp.warm_start && w.valid && w.sig == sig && w.n == prob_.n() && w.min == prob_.min())
-      solver_.setWarmStart(w.active, w.min);
-    else
-      solver_.resetWarmStart();
-    last_status_ = solver_.solve(prob_, res_);
-    w.valid = last_status_ == qp::Status::Optimal;
-    if (w.valid) {
-      w.sig = sig;
-      w.n = prob_.n();
-      w.min = prob_.min();
-      w.active = res_.active;
-    }
+    last_status_ = warm_[soften_hard ? 1 : 0].solve(solver_, prob_, res_, sig);
     return last_status_;
   }
 
@@ -149,13 +137,6 @@ class WeightedSolver {
     return false;
   }
 
-  struct WarmStart {
-    bool valid = false;
-    unsigned sig = 0;
-    int n = 0, min = 0;
-    std::array<signed char, kQpIn> active{};
-  };
-
   Report report_;
   std::array<const TaskT*, MaxTasks> sorted_{};
   std::array<int, MaxTasks> level_of_{};
@@ -165,7 +146,7 @@ class WeightedSolver {
   QpProblem prob_;
   QpResult res_;
   QpSolver solver_;
-  std::array<WarmStart, 2> warm_{};
+  std::array<qp::WarmStartMemory<kQpIn>, 2> warm_{};  // the QP and its softened variant
 };
 
 template <int NZ, int EqMax, int InMax, int MaxTasks, int LevelEqMax, int InTotalMax>

@@ -17,13 +17,18 @@
 //
 // The contact set is ref.stance: stance feet get force variables and the
 // contact-motion rows, swing feet the swing-foot rows (no force variables).
-// The active solver is chosen by config().mode. The tick computes no task
+// The active solver is chosen by config().mode. Only that solver exists
+// (one std::variant holds either): each is a few hundred KB of fixed-size
+// QP workspace and a tick uses one, so keeping both would double the
+// object. A change of mode constructs the other one in place at the next
+// solve (no heap; its warm starts begin cold). The tick computes no task
 // residuals: report() does, when asked (a copy, for tests and logging);
 // summary() is the cheap per-tick part.
 #include <array>
 #include <cmath>
 #include <tuple>
 #include <utility>
+#include <variant>
 
 #include "quadctl/dynamics/all_terms.hpp"
 #include "quadctl/wbc/config.hpp"
@@ -134,7 +139,11 @@ class WholeBodyController {
   const TaskT& task(TaskId id) const { return tasks_[static_cast<int>(id)]; }  ///< rows of a built-in task, last solve
   /// Rows of task i (TaskId order, then the extra tasks) of the last solve.
   const TaskT& taskRows(int i) const { return tasks_[i]; }
-  const Hierarchy& hierarchy() const { return hierarchy_; }  ///< the strict-hierarchy solver (its report)
+  /// The strict-hierarchy solver (its report, bases), nullptr while the
+  /// weighted one is in use.
+  const Hierarchy* hierarchy() const { return std::get_if<Hierarchy>(&solvers_); }
+  /// The weighted solver, nullptr while the hierarchy is in use.
+  const Weighted* weighted() const { return std::get_if<Weighted>(&solvers_); }
   /// The i-th extra task object (its parameters and state).
   template <int I>
   auto& extraTask() {
@@ -152,6 +161,12 @@ class WholeBodyController {
   template <std::size_t... I>
   void names(std::index_sequence<I...>) {
     ((tasks_[I].name = std::tuple_element_t<I, TaskTypes>::kName), ...);
+  }
+  // The solver S, constructed in place (no heap) if the other one was in use.
+  template <class S>
+  S& activeSolver() noexcept {
+    if (!std::holds_alternative<S>(solvers_)) solvers_.template emplace<S>();
+    return *std::get_if<S>(&solvers_);
   }
   const TaskSetting& setting(int i) const {
     return i < kTaskCount ? cfg_.tasks[i] : cfg_.extra_tasks[i - kTaskCount];
@@ -182,8 +197,7 @@ class WholeBodyController {
   Config cfg_;
   TaskTypes types_;  // the task objects (the paper's are empty)
   std::array<TaskT, kNumTasks> tasks_;
-  Hierarchy hierarchy_;
-  Weighted weighted_;
+  std::variant<Hierarchy, Weighted> solvers_;  // the one of config().mode (see the header)
   Solution sol_;
   WbcSummary summary_;
   bool solver_ran_ = false;  // false when a task's rows were refused before any solver ran
@@ -213,21 +227,23 @@ auto WholeBodyController<ModelT, Extra...>::solve(const Data<ModelT>& data, cons
     summary_.failure_status = qp::Status::InvalidInput;  // a task wrote more rows than it declared
     s.z.setZero(n);
   } else if (cfg_.mode == WbcMode::Weighted) {
-    weighted_.settings.level_ratio = cfg_.weighted_level_ratio;
-    weighted_.settings.hard_slack_weight = cfg_.weighted_hard_slack_weight;
-    weighted_.settings.qp = cfg_.qp;
-    weighted_.settings.report_objectives = false;
-    ok = weighted_.solve(list.data(), kNumTasks, n, s.z, cs.mask());
-    rep = &weighted_.report();
+    Weighted& w = activeSolver<Weighted>();
+    w.settings.level_ratio = cfg_.weighted_level_ratio;
+    w.settings.hard_slack_weight = cfg_.weighted_hard_slack_weight;
+    w.settings.qp = cfg_.qp;
+    w.settings.report_objectives = false;
+    ok = w.solve(list.data(), kNumTasks, n, s.z, cs.mask());
+    rep = &w.report();
   } else {
-    hierarchy_.settings.rank_tolerance = cfg_.rank_tolerance;
-    hierarchy_.settings.feasibility_tolerance = cfg_.feasibility_tolerance;
-    hierarchy_.settings.multiplier_tolerance = cfg_.multiplier_tolerance;
-    hierarchy_.settings.defer_feasibility = cfg_.defer_feasibility;
-    hierarchy_.settings.qp = cfg_.qp;
-    hierarchy_.settings.report_objectives = false;
-    ok = hierarchy_.solve(list.data(), kNumTasks, n, s.z, cs.mask());
-    rep = &hierarchy_.report();
+    Hierarchy& h = activeSolver<Hierarchy>();
+    h.settings.rank_tolerance = cfg_.rank_tolerance;
+    h.settings.feasibility_tolerance = cfg_.feasibility_tolerance;
+    h.settings.multiplier_tolerance = cfg_.multiplier_tolerance;
+    h.settings.defer_feasibility = cfg_.defer_feasibility;
+    h.settings.qp = cfg_.qp;
+    h.settings.report_objectives = false;
+    ok = h.solve(list.data(), kNumTasks, n, s.z, cs.mask());
+    rep = &h.report();
   }
   if (rep) {
     summary_.num_levels = rep->num_levels;
@@ -256,13 +272,14 @@ auto WholeBodyController<ModelT, Extra...>::report() const -> Report {
   r.num_variables = summary_.num_variables;
   r.num_contacts = summary_.num_contacts;
   r.success = summary_.success;
-  const bool weighted = summary_.mode == WbcMode::Weighted;
-  if (solver_ran_) r.solver = weighted ? weighted_.report() : hierarchy_.report();
-  if (solver_ran_ && r.solver.success) {
-    if (weighted)
-      weighted_.levelObjectives(sol_.z, r.solver);
-    else
-      hierarchy_.levelObjectives(sol_.z, r.solver);
+  // The solver of the last solve (the variant changes only inside solve()).
+  if (solver_ran_) {
+    std::visit(
+        [&](const auto& solver) {
+          r.solver = solver.report();
+          if (r.solver.success) solver.levelObjectives(sol_.z, r.solver);
+        },
+        solvers_);
   }
   for (int i = 0; i < kNumTasks; ++i) {
     const TaskT& t = tasks_[i];
