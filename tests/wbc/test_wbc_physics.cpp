@@ -384,3 +384,37 @@ TEST_CASE("CoM and orientation gains act on the heading axes: unequal gains beha
   CHECK((e.b_ori_heading - a.b_ori_heading).cwiseAbs().maxCoeff() > 1.0);
   CHECK((e.wdot_heading - a.wdot_heading).cwiseAbs().maxCoeff() > 1e-3);
 }
+
+TEST_CASE("reset(cfg) in place gives the solves of a freshly constructed WBC") {
+  const A1& m = a1();
+  static W fresh(m), used(m);  // static: each is hundreds of KB
+  Data<A1> d;
+  std::mt19937 rng(9);
+  A1::ConfigVector q;
+  A1::TangentVector v;
+  // Use one: the other mode, other gains, solves with QPs (warm starts, solver state).
+  used.config().mode = wbc::WbcMode::Weighted;
+  used.config().gains.com_kp = Vec3(1.0, 2.0, 3.0);
+  for (int k = 0; k < 5; ++k) {
+    randomNearNominal(m, rng, q, v);
+    computeAllTerms(m, d, q, v);
+    auto ref = nearbyReference(m, d, stanceSets()[k % 3], rng, 20.0);
+    for (auto& f : ref.force) f *= 20.0;
+    used.solve(d, q, v, ref);
+  }
+  used.reset(wbc::WbcConfig<12>());
+  CHECK(used.hierarchy() != nullptr);
+  CHECK_FALSE(used.solution().success);
+  for (int k = 0; k < 6; ++k) {
+    randomNearNominal(m, rng, q, v);
+    computeAllTerms(m, d, q, v);
+    auto ref = nearbyReference(m, d, stanceSets()[k % 6], rng, k % 2 ? 20.0 : 1.0);
+    if (k % 2)
+      for (auto& f : ref.force) f *= 20.0;
+    const auto& a = fresh.solve(d, q, v, ref);
+    const auto& b = used.solve(d, q, v, ref);
+    REQUIRE(a.success == b.success);
+    CHECK((a.z - b.z).cwiseAbs().maxCoeff() == 0.0);  // bit for bit: the same state
+    CHECK(fresh.summary().qp_solves == used.summary().qp_solves);
+  }
+}

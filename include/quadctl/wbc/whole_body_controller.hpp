@@ -124,6 +124,30 @@ class WholeBodyController {
     names(std::make_index_sequence<kNumTasks>{});
   }
 
+  /// The state of WholeBodyController(model(), cfg), reached in place:
+  /// `wbc = WholeBodyController(model, cfg)` would put a temporary of this
+  /// object's size (hundreds of KB) on the stack. The task objects are
+  /// default-constructed again. Not real-time (it rewrites the storage).
+  void reset(const Config& cfg) {
+    cfg_ = cfg;
+    types_ = TaskTypes();
+    for (TaskT& t : tasks_) {
+      t.priority = 0;
+      t.weight = 1.0;
+      t.resize(0, 0, 0);
+    }
+    names(std::make_index_sequence<kNumTasks>{});
+    solvers_.template emplace<Hierarchy>();
+    sol_.success = false;
+    sol_.contacts.set(std::array<bool, kLegs>{});
+    sol_.z.resize(0);
+    sol_.vdot.setZero();
+    for (Vec3& f : sol_.force) f.setZero();
+    sol_.tau.setZero();
+    summary_ = WbcSummary();
+    solver_ran_ = false;
+  }
+
   Config& config() { return cfg_; }  ///< settings; changes apply at the next solve
   const Config& config() const { return cfg_; }  ///< settings
   const ModelT& model() const { return model_; }  ///< the robot
