@@ -54,8 +54,8 @@ Pipe& activePipeline() {
     Pipe::LowState s;
     s.q = control::nominalPosture<A1>();
     for (int l = 0; l < 4; ++l) s.foot_force[l] = 30.0;
-    control::ControllerCommand stand;
-    stand.enable_walk = false;
+    control::MotionCommand stand;
+    stand.gait = planner::GaitType::Stand;
     for (int k = 0; k < 3000 && p.mode() != control::PipelineMode::Active; ++k) {
       if (p.mode() == control::PipelineMode::Passive) p.requestStandUp();
       p.tick(s, stand);
@@ -73,7 +73,7 @@ static void BM_PipelineTick(benchmark::State& state) {
   Pipe& p = activePipeline();
   quadctl_bench::SyntheticTrot<A1> trot;
   Pipe::LowState s;
-  control::ControllerCommand cmd;
+  control::MotionCommand cmd;
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   cmd.gait = planner::GaitType::Trot;
   long k = 0;
@@ -94,7 +94,7 @@ static void BM_ControlTick_Trot(benchmark::State& state) {
   static control::Controller<A1> ctl(m);
   quadctl_bench::SyntheticTrot<A1> trot;
   control::Controller<A1>::State st;
-  control::ControllerCommand cmd;
+  control::MotionCommand cmd;
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   cmd.gait = planner::GaitType::Trot;
   long k = 0;

@@ -37,7 +37,7 @@ struct Recording {
     auto p = std::make_unique<MotionPlanner<4>>(params);
     p->reset(sim.measured());
     cmd.gait = g;
-    cmd.v_cmd = Vec3(v, 0.0, 0.0);
+    cmd.lin_vel = Vec3(v, 0.0, 0.0);
     auto step = [&] {
       const MeasuredState<4> m = sim.measured();
       const auto& out = p->update(m, cmd);

@@ -122,7 +122,7 @@ static void BM_ControlTick_Trot(benchmark::State& state) {
   static control::Controller<A1> ctl(m);
   quadctl_bench::SyntheticTrot<A1> trot;
   control::Controller<A1>::State st;
-  control::ControllerCommand cmd;
+  control::MotionCommand cmd;
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   cmd.gait = planner::GaitType::Trot;
   long k = 0;
@@ -146,7 +146,7 @@ static void BM_ControlTick_Trot_Go2(benchmark::State& state) {
   trot.height = ctl.config().base_height;
   trot.nominal = ctl.config().q_nominal.head<3>();
   control::Controller<A1>::State st;
-  control::ControllerCommand cmd;
+  control::MotionCommand cmd;
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   cmd.gait = planner::GaitType::Trot;
   long k = 0;
@@ -169,7 +169,7 @@ static void BM_ControlTick_Stand(benchmark::State& state) {
   control::Controller<A1>::State st;
   st.q = control::nominalConfiguration(m, 0.30, control::nominalPosture<A1>());
   st.contact = {true, true, true, true};
-  control::ControllerCommand cmd;
+  control::MotionCommand cmd;
   long k = 0;
   for (auto _ : state) {
     st.time = k++ * 0.002;

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   static control::Controller<A1> ctl(model, cfg);  // large: not on the stack
   quadctl_bench::SyntheticTrot<A1> trot;
   control::Controller<A1>::State st;
-  control::ControllerCommand cmd;
+  control::MotionCommand cmd;
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   cmd.gait = planner::GaitType::Trot;
 

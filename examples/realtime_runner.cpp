@@ -125,8 +125,8 @@ int main(int argc, char** argv) {
   LoopbackTransport link(q_lie);
   Transport<4, 3>& transport = link;
   robot::LowState<4, 3> state;
-  control::ControllerCommand command;
-  command.enable_walk = false;
+  control::MotionCommand command;
+  command.gait = planner::GaitType::Stand;
   pipeline.requestStandUp();
 
   const long period_ns = static_cast<long>(cfg.dt * 1e9);
@@ -141,8 +141,7 @@ int main(int argc, char** argv) {
     clock_gettime(CLOCK_MONOTONIC, &t0);
     if (!transport.receive(state)) ++no_state;  // the pipeline's watchdog decides what it means
     if (pipeline.mode() == control::PipelineMode::Active) {
-      command.enable_walk = true;  // trot in place once standing
-      command.gait = planner::GaitType::Trot;
+      command.gait = planner::GaitType::Trot;  // trot in place once standing
     }
     const auto& cmd = pipeline.tick(state, command);
     transport.send(cmd);

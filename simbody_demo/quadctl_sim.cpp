@@ -3,10 +3,18 @@
 //
 //   quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,all} --out DIR
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
-//               [--controller {quadctl,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
+//               [--controller {quadctl,pipeline,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
 //               [--preset {default,paper,table2,table1,weighted}] [--ctrl-mu MU]
+//               [--sensors {realistic,ideal}] [--imu-attitude-filter] [--no-foot-force] [--contact-estimate]
 //               [--plant NAME] [plant overrides, see usage()] [--kick MODE DIR IMPULSE]
+//
+// The controller defaults to `pipeline`: quadctl's Pipeline (LowState ->
+// contact and state estimation -> Controller -> LowCommand) on simulated
+// sensors (robot_io.hpp: IMU noise and bias, yaw drift, encoder
+// quantisation, foot-force noise and offset, one tick of latency); ground
+// truth is used for the metrics only. `--controller quadctl` feeds the
+// Controller the true state instead.
 //
 // The plant defaults to `realistic` (plant.hpp): joint friction, damping,
 // rotor inertia and mass errors the controller's model does not have, scaled
@@ -33,6 +41,7 @@
 #include "quadctl_sim/planner_jt_controller.hpp"
 #include "quadctl_sim/stand_controller.hpp"
 #include "quadctl_sim/quadctl_controller.hpp"
+#include "quadctl_sim/pipeline_controller.hpp"
 
 // The control stack is compiled in its own translation unit (a1_stack.cpp),
 // in parallel with this one.
@@ -52,11 +61,12 @@ namespace {
 void usage() {
   std::fprintf(stderr,
                "usage: quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,all} --out DIR [--duration S]\n"
-               "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,planner-jt,stand,limp}]\n"
+               "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,pipeline,planner-jt,stand,limp}]\n"
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
                "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n"
                "                   [--preset {default,paper,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n"
+               "                   [--sensors {realistic,ideal}] [--imu-attitude-filter] [--no-foot-force] [--contact-estimate] (pipeline controller: LowState from simulated sensors, estimator in the loop)\n"
                "                   [--plant {realistic,ideal,envelope-low,envelope-high}] [--damping NMS] [--coulomb NM]\n"
                "                   [--rotor-inertia KGM2] [--trunk-mass-scale F] [--leg-mass-scale F] [--payload KG]\n"
                "                   [--payload-x M] [--payload-y M] [--latency TICKS] [--plant-seed N] [--link-sigma F]\n"
@@ -85,14 +95,40 @@ std::string fmt(double x, const char* f = "%.3f") {
   return b;
 }
 
-std::vector<std::string> g_settings;  // --set key=value (quadctl controller)
+std::vector<std::string> g_settings;  // --set key=value (quadctl and pipeline controllers)
+
+// The pipeline's robot side (--sensors, --imu-attitude-filter, --no-foot-force).
+struct SensorOptions {
+  std::string name = "realistic";
+  bool attitude_filter = false;
+  bool foot_force = true;
+  bool contact_estimate = false;
+};
+SensorOptions g_sensors;
+
+bool sensorNoise(const SensorOptions& o, RobotIoNoise& n) {
+  n = RobotIoNoise();
+  if (o.name == "ideal") {
+    n.gyro_noise = n.gyro_bias_walk = n.accel_noise = n.accel_bias_walk = 0.0;
+    n.gyro_bias0.setZero();
+    n.accel_bias0.setZero();
+    n.yaw_drift_rate = n.quat_noise = n.encoder_resolution = n.dq_noise = n.tau_noise = n.foot_force_noise = 0.0;
+    n.foot_force_offset.fill(0.0);
+    n.latency_ticks = 0;
+  } else if (o.name != "realistic") {
+    return false;
+  }
+  n.has_quaternion = !o.attitude_filter;
+  n.has_foot_force = o.foot_force;
+  return true;
+}
 
 std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, const A1& model,
                                                    const std::string& preset, double ctrl_mu) {
   if (name == "stand") return std::make_unique<StandController<A1>>(model);
   if (name == "planner-jt") return std::make_unique<PlannerJtController<A1>>(model);
   if (name == "limp") return std::make_unique<StandController<A1>>(model, StandController<A1>::limp());
-  if (name == "quadctl") {
+  if (name == "quadctl" || name == "pipeline") {
     QuadctlController<A1>::Config cfg;
     if (!QuadctlController<A1>::presetConfig(model, preset, cfg, ctrl_mu)) return nullptr;
     std::string label = "quadctl::control::Controller (preset " + preset;
@@ -105,6 +141,25 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
       label += ", " + kv;
     }
     if (ctrl_mu > 0) label += ", controller mu " + std::to_string(ctrl_mu);
+    if (name == "pipeline") {
+      // The scenarios start standing and the simulated trunk has no contact
+      // geometry: the Pipeline stands up from there at once (no IMU bias
+      // calibration in Passive, a short gain ramp), as in tests/sim/test_pipeline_sim.
+      using PC = PipelineController<A1>;
+      auto pcfg = PC::Pipe::defaultConfig(model, cfg);
+      pcfg.calibrate_at_start = false;
+      pcfg.startup.ramp_time = 0.05;
+      pcfg.use_contact_estimate = g_sensors.contact_estimate;
+      RobotIoNoise noise;
+      if (!sensorNoise(g_sensors, noise)) {
+        std::fprintf(stderr, "unknown --sensors %s (realistic, ideal)\n", g_sensors.name.c_str());
+        return nullptr;
+      }
+      label = "quadctl::control::Pipeline (sensors " + g_sensors.name + (g_sensors.attitude_filter ? ", attitude filter" : "") +
+              (g_sensors.foot_force ? "" : ", no foot force") + (g_sensors.contact_estimate ? ", estimated contacts" : "") +
+              "; " + label.substr(label.find('(') + 1);
+      return std::make_unique<PC>(model, cfg, pcfg, noise, 7, label + ")");
+    }
     return std::make_unique<QuadctlController<A1>>(model, cfg, label + ")");
   }
   return nullptr;
@@ -139,6 +194,10 @@ int main(int argc, char** argv) {
     else if (a == "--noise") opt.noise = true;
     else if (a == "--mu") opt.sim.setFriction(std::atof(next().c_str()));
     else if (a == "--controller") controller_name = next();
+    else if (a == "--sensors") g_sensors.name = next();
+    else if (a == "--imu-attitude-filter") g_sensors.attitude_filter = true;
+    else if (a == "--no-foot-force") g_sensors.foot_force = false;
+    else if (a == "--contact-estimate") g_sensors.contact_estimate = true;
     else if (a == "--preset") preset = next();
     else if (a == "--ctrl-mu") ctrl_mu = std::atof(next().c_str());
     else if (a == "--settle") opt.settle = std::atof(next().c_str());
@@ -240,7 +299,10 @@ int main(int argc, char** argv) {
     usage();
     return 2;
   }
-  if (controller_name.empty()) controller_name = "quadctl";
+  // The default runs from simulated sensors through quadctl's Pipeline
+  // (contact and state estimation in the loop); "quadctl" feeds the
+  // Controller ground truth.
+  if (controller_name.empty()) controller_name = "pipeline";
 
   std::vector<std::string> names;
   if (scenario == "all") names = {"twist", "turn", "gaits", "push"};

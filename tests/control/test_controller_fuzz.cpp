@@ -215,7 +215,7 @@ TEST_CASE("controller fuzz: random finite and non-finite states, commands and co
           cmd.ang_vel = Vec3(0.0, 0.0, 2.0 * u(rng));
           const double g = u01(rng);
           if (g < 0.5) cmd.gait = static_cast<planner::GaitType>(std::uniform_int_distribution<int>(-1, 6)(rng));
-          cmd.enable_walk = u01(rng) < 0.9;
+          if (u01(rng) < 0.1) cmd.gait = planner::GaitType::Stand;
           if (u01(rng) < 0.05) cmd.lin_vel[0] = special();
           if (u01(rng) < 0.05) cmd.ang_vel[2] = 1e9;
         }

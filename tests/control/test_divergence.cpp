@@ -66,7 +66,7 @@ TEST_CASE("Controller: a growing tilt warns, then forces the stand gait, then da
   Ctl::State s;
   s.q = nominalConfiguration(m, ctl.config().base_height, ctl.config().q_nominal);
   s.contact = {true, true, true, true};
-  ControllerCommand trot;
+  MotionCommand trot;
   trot.gait = planner::GaitType::Trot;
   for (int k = 0; k < 10; ++k) {
     s.time = k * 0.002;

@@ -49,7 +49,7 @@ A1::JointVector lyingJoints() {
 }
 
 /// Ticks until the pipeline is Active (stand-up + hand-over); returns the largest torque step.
-double standUp(Pipe& p, FakeRobot& r, const ControllerCommand& cmd, int* ticks = nullptr) {
+double standUp(Pipe& p, FakeRobot& r, const MotionCommand& cmd, int* ticks = nullptr) {
   double step = 0.0;
   int k = 0;
   p.requestStandUp();
@@ -68,8 +68,8 @@ double standUp(Pipe& p, FakeRobot& r, const ControllerCommand& cmd, int* ticks =
 TEST_CASE("pipeline: stand up from lying with ramped gains and no torque spike, hand over, lie down") {
   Pipe p(a1());
   FakeRobot r(lyingJoints());
-  ControllerCommand stand;
-  stand.enable_walk = false;
+  MotionCommand stand;
+  stand.gait = planner::GaitType::Stand;
   // Passive first: damping only.
   const auto& o0 = p.tick(r.s, stand);
   CHECK((p.mode() == PipelineMode::Passive));
@@ -140,8 +140,8 @@ TEST_CASE("watchdog: a repeated state ages by the tick period; stale after the s
 TEST_CASE("pipeline: state stops arriving while active -> last command held for 20 ms, then latched damping") {
   Pipe p(a1());
   FakeRobot r(lyingJoints());
-  ControllerCommand stand;
-  stand.enable_walk = false;
+  MotionCommand stand;
+  stand.gait = planner::GaitType::Stand;
   standUp(p, r, stand);
   REQUIRE((p.mode() == PipelineMode::Active));
   for (int k = 0; k < 20; ++k) r.advance(p.tick(r.s, stand), 0.002);
@@ -209,8 +209,8 @@ TEST_CASE("plausibility: joints against the model's limits, velocities, IMU, non
   // In the pipeline: hold for hold_ticks, then damping, the joint reported.
   Pipe p(m);
   FakeRobot r(lyingJoints());
-  ControllerCommand stand;
-  stand.enable_walk = false;
+  MotionCommand stand;
+  stand.gait = planner::GaitType::Stand;
   standUp(p, r, stand);
   REQUIRE((p.mode() == PipelineMode::Active));
   r.s.q[7] = 50.0;
@@ -237,8 +237,8 @@ TEST_CASE("pipeline: a whole tick is heap-free with 4, 2 and 0 feet in stance (c
   cfg.contact.w_force = 5.0;  // the force sensor decides between the sets below
   Pipe p(a1(), makeControllerConfig(a1()), cfg);
   FakeRobot r(lyingJoints(), 60.0);
-  ControllerCommand stand;
-  stand.enable_walk = false;
+  MotionCommand stand;
+  stand.gait = planner::GaitType::Stand;
   standUp(p, r, stand);
   REQUIRE((p.mode() == PipelineMode::Active));
   const std::array<std::array<bool, 4>, 3> sets{{{true, true, true, true}, {true, false, false, true}, {false, false, false, false}}};

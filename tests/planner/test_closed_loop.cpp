@@ -87,7 +87,7 @@ TEST_CASE("closed loop: trotting in place holds height and zero speed") {
 
 TEST_CASE("closed loop: walking forward at 0.5 m/s (auto gait) tracks speed and height") {
   PlannerRig rig;
-  rig.cmd.v_cmd = Vec3(0.5, 0.0, 0.0);
+  rig.cmd.lin_vel = Vec3(0.5, 0.0, 0.0);
   const Stats s = run(rig, 7.0, 3.0, Vec3(0.5, 0.0, 0.0));
   MESSAGE("walk 0.5 m/s (after 3 s): max |dz| " << s.max_dz << " m, max period-avg speed error " << s.max_dv
                                                 << " m/s, max tilt " << s.max_tilt << " rad");
@@ -128,8 +128,8 @@ TEST_CASE("closed loop: multi-gait speed profile up to trot-run and back, with a
   for (int k = 0; k < n; ++k) {
     const double t = k * dt;
     const double v = t < 8.0 ? 1.2 * t / 6.0 : std::max(0.0, 1.2 * (14.0 - t) / 6.0);
-    rig.cmd.v_cmd = Vec3(std::min(v, 1.2), 0.0, 0.0);
-    rig.cmd.w_cmd = Vec3(0.0, 0.0, (t > 6.0 && t < 8.0) ? 1.0 : 0.0);
+    rig.cmd.lin_vel = Vec3(std::min(v, 1.2), 0.0, 0.0);
+    rig.cmd.ang_vel = Vec3(0.0, 0.0, (t > 6.0 && t < 8.0) ? 1.0 : 0.0);
     const auto& out = rig.tick();
     seen[static_cast<int>(out.gait)]++;
     REQUIRE(rig.sim.position().allFinite());
@@ -147,7 +147,7 @@ TEST_CASE("closed loop: Table 2 gains tilt badly on the same rig, the tuned defa
   PlannerParams<4> p;
   p.force.gains = PdGains::table2();
   PlannerRig paper(p), tuned;
-  paper.cmd.v_cmd = tuned.cmd.v_cmd = Vec3(0.5, 0.0, 0.0);
+  paper.cmd.lin_vel = tuned.cmd.lin_vel = Vec3(0.5, 0.0, 0.0);
   const Stats a = run(paper, 6.0, 3.0, Vec3(0.5, 0.0, 0.0));
   const Stats b = run(tuned, 6.0, 3.0, Vec3(0.5, 0.0, 0.0));
   MESSAGE("walk 0.5 m/s max tilt: Table 2 " << a.max_tilt << " rad, tuned " << b.max_tilt << " rad");

@@ -29,7 +29,7 @@ TEST_CASE("planner: six legs, tripod gait, closed loop on the SRB") {
   planner.reset(sim.measured());
   MotionCommand cmd;
   cmd.gait = GaitType::Trot;
-  cmd.v_cmd = Vec3(0.3, 0.0, 0.0);
+  cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   int min_down = 6, lifts = 0;
   double max_dz = 0.0;
   for (int k = 0; k < 2000; ++k) {

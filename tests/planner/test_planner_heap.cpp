@@ -19,7 +19,7 @@ TEST_CASE("planner tick is heap-free in stand, trot and flight") {
   }
   SUBCASE("trot, two feet down") {
     rig.cmd.gait = GaitType::Trot;
-    rig.cmd.v_cmd = Vec3(0.4, 0.0, 0.0);
+    rig.cmd.lin_vel = Vec3(0.4, 0.0, 0.0);
     for (int k = 0; k < 600; ++k) rig.tick();
     while (rig.planner.gaitScheduler().stanceCount() != 2) rig.tick();
     const MeasuredState<4> m = rig.sim.measured();
@@ -30,7 +30,7 @@ TEST_CASE("planner tick is heap-free in stand, trot and flight") {
   }
   SUBCASE("trot-run flight phase") {
     rig.cmd.gait = GaitType::TrotRun;
-    rig.cmd.v_cmd = Vec3(1.0, 0.0, 0.0);
+    rig.cmd.lin_vel = Vec3(1.0, 0.0, 0.0);
     for (int k = 0; k < 600; ++k) rig.tick();
     MeasuredState<4> m = rig.sim.measured();
     int guard = 0;

@@ -328,12 +328,12 @@ TEST_CASE("qp: invalid input") {
     s2.settings.feasibility_tol = 0.0;
     CHECK_STATUS(solveDyn(s2, base(), r), Status::InvalidInput);
     s2.settings.feasibility_tol = 1e-9;
-    s2.settings.regularization = -1.0;
+    s2.settings.regularisation = -1.0;
     CHECK_STATUS(solveDyn(s2, base(), r), Status::InvalidInput);
   }
-  {  // regularization = 0 needs a positive definite H
+  {  // regularisation = 0 needs a positive definite H
     Small s2;
-    s2.settings.regularization = 0.0;
+    s2.settings.regularisation = 0.0;
     Dyn d = base();
     CHECK_STATUS(solveDyn(s2, d, r), Status::Optimal);
     d.H(2, 2) = 0.0;
@@ -545,7 +545,7 @@ TEST_CASE("qp: regularisation effect on a positive definite problem is bounded b
   s0->settings.refinement_steps = 0;
   auto s = std::make_unique<Solver<30, 10, 60>>();
   auto exact = std::make_unique<Solver<30, 10, 60>>();
-  exact->settings.regularization = 0.0;
+  exact->settings.regularisation = 0.0;
   auto r0 = std::make_unique<Solver<30, 10, 60>::ResultType>();
   auto r = std::make_unique<Solver<30, 10, 60>::ResultType>();
   auto re = std::make_unique<Solver<30, 10, 60>::ResultType>();

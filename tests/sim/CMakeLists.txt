@@ -2,7 +2,8 @@
 # Simbody and quadctl::urdf are found and the Simbody demo is built.
 #
 # 1. test_sim_harness (doctest): the harness itself (standing, saturation,
-#    q_des hold, push impulse, contact sensing, fall detection).
+#    q_des hold, push impulse, contact sensing, fall detection);
+#    test_pipeline_sim: the Pipeline's stand-up, estimate and outage.
 # 2. CTest runs of quadctl_sim --no-plots into the build dir, checked by
 #    check_run.cmake: a scenario passes only with exit code 0 and
 #    metrics.json "pass": true, "fell": false, i.e. no fall and every target
@@ -11,6 +12,12 @@
 quadctl_add_test(test_sim_harness test_sim_harness.cpp
   LIBS quadctl::urdf SIMBODY)
 target_include_directories(test_sim_harness PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
+# The Pipeline (LowState -> contact and state estimation -> Controller ->
+# LowCommand) on simulated sensors (robot_io.hpp): stand up from lying, trot
+# in place on the estimate, a 50 ms state outage -> latched damping.
+quadctl_add_test(test_pipeline_sim test_pipeline_sim.cpp
+  LIBS quadctl::urdf SIMBODY)
+target_include_directories(test_pipeline_sim PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 
 function(quadctl_sim_test name expect)
   add_test(NAME ${name}
@@ -31,13 +38,16 @@ foreach(sc twist turn gaits push)
 endforeach()
 # On the realistic plant (plant.hpp: joint damping 1.5, Coulomb 0.25, rotor
 # inertia 0.01, trunk -15 %, legs +5 %, link errors, torque-speed limit):
-# standing stiffness >= 30 N m/rad in roll and pitch, and twist, turn and push
-# at full length (~36 + 73 + 68 s CPU: the rotor bodies make this plant ~8x
-# slower). gaits (160 s CPU) passes too but is left to the demo and
-# docs/robustness.md to keep CI short.
-quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--no-plots;--log-every;10)
+# standing stiffness >= 30 N m/rad in roll and pitch (ground-truth state),
+# and twist, turn and push at full length through the Pipeline from
+# simulated sensors (the default controller: contact and state estimation
+# in the loop, gated on the estimate's velocity, height and tilt errors too;
+# ~40 + 75 + 70 s CPU: the rotor bodies make this plant ~8x slower). gaits
+# (160 s CPU) passes too but is left to the demo and docs/simulation.md to
+# keep CI short.
+quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
 foreach(sc twist turn push)
-  quadctl_sim_test(sim_${sc}_realistic pass --scenario;${sc};--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
+  quadctl_sim_test(sim_${sc}_realistic pass --scenario;${sc};--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
 endforeach()
 
 # The Go2 (issue 12: models/go2/go2.urdf, the same Controller defaults, the
@@ -50,5 +60,5 @@ endforeach()
 foreach(sc twist turn gaits push)
   quadctl_sim_test(sim_go2_${sc}_ideal pass --robot;go2;--scenario;${sc};--plant;ideal;--controller;quadctl;--no-plots;--log-every;5)
 endforeach()
-quadctl_sim_test(sim_go2_stiffness_realistic pass --robot;go2;--scenario;stiffness;--plant;realistic;--no-plots;--log-every;10)
-quadctl_sim_test(sim_go2_push_realistic_short pass --robot;go2;--scenario;push;--plant;realistic;--duration;4.6;--no-plots;--log-every;10)
+quadctl_sim_test(sim_go2_stiffness_realistic pass --robot;go2;--scenario;stiffness;--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
+quadctl_sim_test(sim_go2_push_realistic_short pass --robot;go2;--scenario;push;--plant;realistic;--controller;pipeline;--duration;4.6;--no-plots;--log-every;10)

@@ -46,11 +46,11 @@ TEST_CASE("pipeline in Simbody: stand up from lying, trot in place on estimated 
   for (int l = 0; l < 4; ++l) q.segment<3>(7 + 3 * l) = pcfg.startup.q_lie;
   q[2] = sim.standingBaseHeight(q);
   const double lying_height = q[2];
-  sim.initialize(q, A1::TangentVector::Zero(), MotorCommand<12>());
+  sim.initialize(q, A1::TangentVector::Zero(), JointCommand<12>());
   ControllerInput<A1> in;
-  VelocityCommand stand;
-  stand.gait = 0;  // Stand
-  auto tick = [&](const VelocityCommand& c) {
+  MotionCommand stand;
+  stand.gait = quadctl::planner::GaitType::Stand;
+  auto tick = [&](const MotionCommand& c) {
     const auto& meas = sim.measure();
     in.t = meas.t;
     in.q = meas.q;
@@ -87,8 +87,8 @@ TEST_CASE("pipeline in Simbody: stand up from lying, trot in place on estimated 
   CHECK(std::abs(ms.q[2] - ctl_cfg.base_height) < 0.03);
 
   // (b) trot in place, 3 s.
-  VelocityCommand trot;
-  trot.gait = static_cast<int>(quadctl::planner::GaitType::Trot);
+  MotionCommand trot;
+  trot.gait = quadctl::planner::GaitType::Trot;
   double v2 = 0.0, h2 = 0.0, hmax = 0.0;
   int n = 0, early = 0, late = 0;
   auto yawErr = [&](const A1::ConfigVector& qt) {

@@ -58,7 +58,7 @@ TEST_CASE("a limp robot falls and the fall is detected") {
 TEST_CASE("joint torques saturate at the URDF effort limits after the PD sum") {
   Simulation<A1> sim(a1());
   StandController<A1> c(a1());
-  MotorCommand<12> cmd;
+  JointCommand<12> cmd;
   cmd.kp.setConstant(1000.0);
   cmd.kd.setConstant(10.0);
   cmd.q_des = c.nominalJoints();
@@ -81,7 +81,7 @@ TEST_CASE("q_des is advanced by v_des over the hold, PD evaluated continuously")
   cfg.plant.damping = 0.0;
   Simulation<A1> sim(a1(), cfg);
   StandController<A1> c(a1());
-  MotorCommand<12> cmd;
+  JointCommand<12> cmd;
   cmd.q_des = c.nominalJoints();
   cmd.v_des.setConstant(1.0);
   cmd.kp.setConstant(20.0);
@@ -104,7 +104,7 @@ TEST_CASE("plant joint model: viscous + smooth Coulomb friction after saturation
   PlantConfig p;
   plantPreset("realistic", p);
   Simulation<A1> sim(a1(), SimConfig());
-  MotorCommand<12> cmd;
+  JointCommand<12> cmd;
   cmd.tau_ff.setConstant(100.0);  // beyond every effort limit
   MotorForceImpl<12> m(sim.robot().matter, {}, a1().tau_max, p, false);
   m.setCommand(cmd, 0.0);
@@ -127,7 +127,7 @@ TEST_CASE("plant joint model: viscous + smooth Coulomb friction after saturation
 TEST_CASE("a 160 N x 50 ms push delivers 8 N s to the robot") {
   Simulation<A1> sim(a1());
   StandController<A1> c(a1());
-  MotorCommand<12> cmd;
+  JointCommand<12> cmd;
   cmd.q_des = c.nominalJoints();
   cmd.kp.setConstant(30.0);
   cmd.kd.setConstant(1.0);
@@ -156,7 +156,7 @@ TEST_CASE("a 160 N x 50 ms push delivers 8 N s to the robot") {
 TEST_CASE("measured contact forces: feet only, on the ground, weight carried") {
   Simulation<A1> sim(a1());
   StandController<A1> c(a1());
-  sim.initialize(standingQ(sim, c), A1::TangentVector::Zero(), MotorCommand<12>());
+  sim.initialize(standingQ(sim, c), A1::TangentVector::Zero(), JointCommand<12>());
   const auto& m = sim.measure();
   double fz = 0;
   for (int l = 0; l < 4; ++l) {
@@ -241,16 +241,16 @@ TEST_CASE("Go2 plant with per-joint rotors: the calf rotor turns at 6.33 x 1.917
   A1::TangentVector v = A1::TangentVector::Zero();
   v[6 + 2] = 1.0;  // FL calf
   v[6 + 1] = 0.5;  // FL thigh
-  sim.initialize(q, v, MotorCommand<12>());
+  sim.initialize(q, v, JointCommand<12>());
   const SimTK::State& s = sim.integrator().getState();
   sim.robot().system.realize(s, SimTK::Stage::Velocity);
   CHECK(sim.robot().rotors[2].getOneU(s, 0) == doctest::Approx(6.33 * 45.43 / 23.7));
   CHECK(sim.robot().rotors[1].getOneU(s, 0) == doctest::Approx(0.5 * 6.33));
   // The Go2's fall shapes: standing is not a fall, a trunk on the ground is.
   q[2] -= 1.0;
-  sim.initialize(q, A1::TangentVector::Zero(), MotorCommand<12>());
+  sim.initialize(q, A1::TangentVector::Zero(), JointCommand<12>());
   CHECK_FALSE(sim.checkFall().fell);
   q[2] = 0.05;
-  sim.initialize(q, A1::TangentVector::Zero(), MotorCommand<12>());
+  sim.initialize(q, A1::TangentVector::Zero(), JointCommand<12>());
   CHECK(sim.checkFall().fell);
 }

@@ -51,13 +51,11 @@ struct ControllerState {
   double time = 0.0;  ///< s, the state's time stamp
 };
 
-/// Operator command.
-struct ControllerCommand {
-  Vec3 lin_vel = Vec3::Zero();  ///< m/s, heading frame (x forward, y left; = body frame when level); z ignored
-  Vec3 ang_vel = Vec3::Zero();  ///< rad/s, body frame (of the reference)
-  std::optional<planner::GaitType> gait;  ///< force a gait; empty: chosen by speed
-  bool enable_walk = true;      ///< false: stand (gait forced to Stand)
-};
+/// The operator command is the planner's MotionCommand (planner/state.hpp):
+/// linear velocity in the heading frame, angular velocity in the body frame,
+/// and an optional forced gait (GaitType::Stand to stand).
+using planner::MotionCommand;
+
 
 /// One control tick of the paper's framework (Fig. 1; file comment): state and
 /// command in, the hybrid joint command (eqs. 59-61) out. Heap-free and noexcept
@@ -69,7 +67,7 @@ class Controller {
   static constexpr int nj = ModelT::nj;  ///< joints
   using Config = ControllerConfig<ModelT>;  ///< configuration (controller_config.hpp)
   using State = ControllerState<ModelT>;  ///< measured state in
-  using Command = ControllerCommand;  ///< operator command
+  using Command = MotionCommand;  ///< operator command (planner::MotionCommand)
   using Output = JointCommand<nj>;  ///< joint command out
   using Wbc = wbc::WholeBodyController<ModelT, ExtraTasks...>;  ///< the whole-body controller it runs
   using Planner = planner::MotionPlanner<kLegs>;  ///< the motion planner it runs
@@ -158,10 +156,10 @@ class Controller {
   }
 
   void limitCommand(const Command& c, planner::MotionCommand& pc, Diagnostics<kLegs>& dg, SafetyReason& warning) {
-    pc.gait = c.enable_walk ? c.gait : std::optional<planner::GaitType>(planner::GaitType::Stand);
+    pc.gait = c.gait;
     if (!c.lin_vel.allFinite() || !c.ang_vel.allFinite()) {
-      pc.v_cmd.setZero();
-      pc.w_cmd.setZero();
+      pc.lin_vel.setZero();
+      pc.ang_vel.setZero();
       dg.command_rejected = true;
       warning = SafetyReason::CommandNotFinite;
       return;
@@ -169,10 +167,10 @@ class Controller {
     const Vec3& lv = cfg_.safety.max_lin_cmd;
     const Vec3& av = cfg_.safety.max_ang_cmd;
     for (int i = 0; i < 3; ++i) {
-      pc.v_cmd[i] = std::clamp(c.lin_vel[i], -lv[i], lv[i]);
-      pc.w_cmd[i] = std::clamp(c.ang_vel[i], -av[i], av[i]);
+      pc.lin_vel[i] = std::clamp(c.lin_vel[i], -lv[i], lv[i]);
+      pc.ang_vel[i] = std::clamp(c.ang_vel[i], -av[i], av[i]);
     }
-    if (pc.v_cmd != c.lin_vel || pc.w_cmd != c.ang_vel) {
+    if (pc.lin_vel != c.lin_vel || pc.ang_vel != c.ang_vel) {
       dg.command_clamped = true;
       warning = SafetyReason::CommandClamped;
     }

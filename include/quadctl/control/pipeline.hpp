@@ -200,7 +200,7 @@ class Pipeline {
   }
 
   /// One tick: the low-level state s in, the motor command out (every dt, heap-free).
-  const LowCommand& tick(const LowState& s, const ControllerCommand& command);
+  const LowCommand& tick(const LowState& s, const MotionCommand& command);
 
   PipelineMode mode() const { return mode_; }  ///< current mode
   const Diag& diagnostics() const { return diag_; }  ///< the last tick's report
@@ -210,6 +210,7 @@ class Pipeline {
   estimation::BaseStateEstimator<ModelT>& stateEstimator() { return state_; }  ///< the base state estimator
   const estimation::BaseStateEstimator<ModelT>& stateEstimator() const { return state_; }  ///< the base state estimator
   Config& config() { return cfg_; }  ///< settings (read each tick)
+  const Config& config() const { return cfg_; }  ///< settings
   const LowCommand& output() const { return out_; }  ///< the last command
 
  private:
@@ -261,7 +262,7 @@ class Pipeline {
   PostureTransition<ModelT> posture_;
   typename estimation::ContactEstimator<L>::Inputs contact_in_{};
   typename Ctl::State cstate_;
-  ControllerCommand ccmd_;
+  MotionCommand ccmd_;
   JointCommand<nj> jc_, hold_pd_, blended_;
   LowCommand out_;
   JointVector q_nominal_ = JointVector::Zero(), q_lie_ = JointVector::Zero(), tau_stand_ = JointVector::Zero();
@@ -278,7 +279,7 @@ class Pipeline {
 };
 
 template <class ModelT>
-auto Pipeline<ModelT>::tick(const LowState& s, const ControllerCommand& command) -> const LowCommand& {
+auto Pipeline<ModelT>::tick(const LowState& s, const MotionCommand& command) -> const LowCommand& {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   Diag& dg = diag_;
@@ -399,7 +400,7 @@ auto Pipeline<ModelT>::tick(const LowState& s, const ControllerCommand& command)
         cstate_.swing_extension[l] = ce[l].extension;
       }
       ccmd_ = command;
-      if (mode_ == PipelineMode::Handover) ccmd_.enable_walk = false;  // stand while blending
+      if (mode_ == PipelineMode::Handover) ccmd_.gait = planner::GaitType::Stand;  // stand while blending
       const JointCommand<nj>& cc = ctl_.tick(cstate_, ccmd_);
       dg.controller_ran = true;
       dg.controller_safe_mode = ctl_.diagnostics().safe_mode;

@@ -165,7 +165,7 @@ auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionComma
   const double dt = p_.dt;
   const bool valid = m.valid();
 
-  body_.update(dt, c.v_cmd, c.w_cmd, m.com_pos, m.R);
+  body_.update(dt, c.lin_vel, c.ang_vel, m.com_pos, m.R);
   const BodyReferenceState& ref = body_.state();
   const double speed = std::hypot(ref.v_body.x(), ref.v_body.y()) + p_.turn_radius * std::abs(ref.w_body.z());
   gait_.update(dt, speed, c.gait);

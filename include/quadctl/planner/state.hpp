@@ -31,11 +31,12 @@ struct MeasuredState {
   }
 };
 
-/// Operator / path-planner command.
+/// The operator's (or a path planner's) command: one type from the joystick to
+/// the planner (the Controller and the Pipeline take it as it is).
 struct MotionCommand {
-  Vec3 v_cmd = Vec3::Zero();  ///< m/s, desired linear velocity, heading frame (x forward, y left; = body frame when level, see body_reference.hpp); z ignored
-  Vec3 w_cmd = Vec3::Zero();  ///< rad/s, desired angular velocity, body frame (of the reference)
-  std::optional<GaitType> gait;  ///< force this gait; empty: chosen by speed
+  Vec3 lin_vel = Vec3::Zero();   ///< v_cmd: desired linear velocity, m/s, heading frame (x forward, y left; = body frame when level, see body_reference.hpp); z ignored
+  Vec3 ang_vel = Vec3::Zero();   ///< w_cmd: desired angular velocity, rad/s, body frame (of the reference)
+  std::optional<GaitType> gait;  ///< force this gait (GaitType::Stand: stand still); empty: chosen by speed
 };
 
 }  // namespace quadctl::planner

@@ -22,7 +22,7 @@
 //    (no x update per constraint), made dual feasible by dropping negative
 //    multipliers, and the dual loop then only fixes what changed.
 // The price is that H^-1 must exist: positive SEMIdefinite H is handled by
-// factorising H + eps I (Settings::regularization) and then removing the bias
+// factorising H + eps I (Settings::regularisation) and then removing the bias
 // with proximal-point refinement passes (Settings::refinement_steps), which
 // reuse the factorisation and active set and cost O(n^2) each.
 //
@@ -191,7 +191,7 @@ Status Solver<NMax, MEqMax, MInMax>::validate(const ProblemType& p) const noexce
   if (p.A.rows() != meq || (meq > 0 && p.A.cols() != n)) return Status::InvalidInput;
   if (p.C.rows() != min || (min > 0 && p.C.cols() != n)) return Status::InvalidInput;
   if (p.u.size() != min) return Status::InvalidInput;
-  if (!(settings.regularization >= 0.0) || !std::isfinite(settings.regularization)) return Status::InvalidInput;
+  if (!(settings.regularisation >= 0.0) || !std::isfinite(settings.regularisation)) return Status::InvalidInput;
   if (!(settings.feasibility_tol > 0.0) || !(settings.dependency_tol >= 0.0)) return Status::InvalidInput;
   // x * 0 is 0 for finite x and NaN for +-inf / NaN (needs IEEE semantics,
   // i.e. no -ffast-math): one vectorised sum per matrix.
@@ -217,7 +217,7 @@ bool Solver<NMax, MEqMax, MInMax>::factorize() noexcept {
   double s = 0.0;
   for (int i = 0; i < n; ++i) s = std::max(s, p_->H(i, i));
   if (!(s > 0.0)) s = 1.0;
-  eps_ = settings.regularization * s;
+  eps_ = settings.regularisation * s;
   const double piv_min = std::max(0.5 * eps_, 16.0 * n * std::numeric_limits<double>::epsilon() * s);
   L_.resize(n, n);
   L_.template triangularView<Eigen::Lower>() = p_->H.template triangularView<Eigen::Lower>();

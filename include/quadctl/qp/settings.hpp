@@ -13,12 +13,12 @@ struct Settings {
   int max_iterations = 0;
 
   /// Relative Tikhonov term: the solver factorises H + eps I with
-  ///   eps = regularization * s,  s = max_i H_ii  (s = 1 if H == 0).
+  ///   eps = regularisation * s,  s = max_i H_ii  (s = 1 if H == 0).
   /// It makes positive SEMIdefinite H usable by the dual method (which needs
   /// H^-1). Its bias on the solution is then removed by `refinement_steps`
   /// proximal-point passes (see below). 0 disables it (H must then be
   /// positive definite, otherwise InvalidInput).
-  double regularization = 1e-9;
+  double regularisation = 1e-9;
 
   /// A constraint row i is considered violated when its violation exceeds
   ///   feasibility_tol * max(1, ||C_i||_1 * ||x||_inf)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "quadctl/planner/state.hpp"
 #include "quadctl/spatial/so3.hpp"
 #include "quadctl_sim/motor.hpp"
 
@@ -29,19 +30,16 @@ struct ControllerInput {
   const SimMeasurement<ModelT>* measurement = nullptr;
 };
 
-/// Operator command: body-frame twist and an optional gait override.
-struct VelocityCommand {
-  quadctl::Vec3 lin = quadctl::Vec3::Zero();  ///< m/s, body frame (x forward, y left)
-  quadctl::Vec3 ang = quadctl::Vec3::Zero();  ///< rad/s, body frame
-  int gait = -1;  ///< -1: chosen by the controller; else quadctl::planner::GaitType value
-};
+/// The operator command is quadctl's own (planner/state.hpp): heading-frame
+/// linear and body-frame angular velocity, an optional forced gait.
+using quadctl::planner::MotionCommand;
 
 inline constexpr int kMaxStages = 8;
 
 template <class ModelT>
 struct ControllerOutput {
   static constexpr int L = ModelT::kLegs;
-  MotorCommand<ModelT::nj> cmd;
+  JointCommand<ModelT::nj> cmd;
   // Planned references (valid when has_reference).
   bool has_reference = false;
   quadctl::Vec3 com_ref = quadctl::Vec3::Zero();
@@ -63,6 +61,13 @@ struct ControllerOutput {
   /// Controller's own estimates (NaN when it has none): mean identified joint
   /// damping N m s/rad and Coulomb N m, base-wrench disturbance |force| N and |moment| N m.
   std::array<double, 4> estimates{NAN, NAN, NAN, NAN};
+  /// The controller's own base state estimate (has_state_estimate: it runs
+  /// from sensors, not from ground truth): trunk origin position and linear
+  /// velocity in the world frame, trunk orientation.
+  bool has_state_estimate = false;
+  quadctl::Vec3 est_base_pos = quadctl::Vec3::Zero();
+  quadctl::Vec3 est_base_vel = quadctl::Vec3::Zero();
+  quadctl::Mat3 est_R = quadctl::Mat3::Identity();
 };
 
 template <class ModelT>
@@ -72,13 +77,16 @@ class ControllerBase {
   virtual std::string name() const = 0;
   /// Called once at the start, on the initial state.
   virtual void reset(const ControllerInput<ModelT>& in) = 0;
-  virtual const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand& cmd) = 0;
+  virtual const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const MotionCommand& cmd) = 0;
   virtual std::vector<std::string> stageNames() const { return {}; }
   /// Nominal standing joint angles and base (trunk origin) height.
   virtual typename ModelT::JointVector nominalJoints() const = 0;
   virtual double nominalHeight() const = 0;
   /// Gait names indexed by ControllerOutput::gait.
   virtual std::vector<std::string> gaitNames() const { return {"stand"}; }
+  /// s the controller needs before it follows commands (a stand-up); the
+  /// runner adds it to the settle time.
+  virtual double startupTime() const { return 0.0; }
 };
 
 }  // namespace quadctl_sim

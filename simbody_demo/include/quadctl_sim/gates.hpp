@@ -3,7 +3,8 @@
 // metrics of metrics.hpp, plus gates every run must pass whatever the
 // scenario: no fall, every controller command finite, no QP failure (WBC
 // or the planner's force QP falling back), no tick outside the normal
-// mode. A run shortened by --duration skips the targets that need the
+// mode, and with a state estimator in the loop its velocity, height and
+// tilt errors. A run shortened by --duration skips the targets that need the
 // whole profile (reference amplitudes, every gait, unevaluated kicks).
 #include <cstdio>
 #include <map>
@@ -24,6 +25,11 @@ struct GateInput {
   bool strict_modes = true;               ///< gate on QP failures and safe-mode ticks
 };
 
+// Estimation gates (runs with a state estimate in the loop).
+inline constexpr double kMaxEstVelocityRms = 0.1;  ///< m/s, world linear velocity of the trunk
+inline constexpr double kMaxEstHeightRms = 0.01;   ///< m
+inline constexpr double kMaxEstTiltRms = 0.02;     ///< rad, roll and pitch
+
 /// The missed targets, one line each (empty: pass).
 inline std::vector<std::string> evaluateGates(const Scenario& sc, const GateInput& in) {
   std::vector<std::string> f;
@@ -43,6 +49,21 @@ inline std::vector<std::string> evaluateGates(const Scenario& sc, const GateInpu
     need(get("qp_failures") == 0, buf);
     std::snprintf(buf, sizeof buf, "normal mode throughout (%.0f safe-mode ticks)", get("safe_mode_ticks"));
     need(get("safe_mode_ticks") == 0, buf);
+  }
+  // A controller that runs from sensors (the Pipeline) is also held to its
+  // estimate: the tracking targets are on the true state, so a poor estimate
+  // shows there too, but these name the cause. Yaw and horizontal position are
+  // unobservable (they drift) and are reported, not gated.
+  if (M.count("est_velocity_rms_error_mps")) {
+    std::snprintf(buf, sizeof buf, "estimated base velocity RMS error %.3f <= %.2f m/s",
+                  get("est_velocity_rms_error_mps"), kMaxEstVelocityRms);
+    need(get("est_velocity_rms_error_mps") <= kMaxEstVelocityRms, buf);
+    std::snprintf(buf, sizeof buf, "estimated height RMS error %.4f <= %.3f m", get("est_height_rms_error_m"),
+                  kMaxEstHeightRms);
+    need(get("est_height_rms_error_m") <= kMaxEstHeightRms, buf);
+    std::snprintf(buf, sizeof buf, "estimated tilt RMS error %.4f <= %.3f rad", get("est_tilt_rms_error_rad"),
+                  kMaxEstTiltRms);
+    need(get("est_tilt_rms_error_rad") <= kMaxEstTiltRms, buf);
   }
   if (sc.name == "twist") {
     const double e = get("max_orientation_error_rad");

@@ -33,12 +33,17 @@ struct TickSample {
   double torque_ratio = 0;  ///< max |tau demanded| / tau_max
   bool saturated = false;
   std::array<quadctl::Vec3, L> foot_pos{};
-  VelocityCommand command;
+  MotionCommand command;
   int gait = 0;
   bool qp_failed = false, safe_mode = false, command_finite = true;
   double ctrl_time = 0;
   std::array<double, kMaxStages> stage_time{};
   std::array<double, 4> estimates{NAN, NAN, NAN, NAN};  ///< ControllerOutput::estimates
+  quadctl::Vec3 base_vel = quadctl::Vec3::Zero();  ///< true trunk origin velocity, world
+  // The controller's state estimate (ControllerOutput::has_state_estimate).
+  bool has_est = false;
+  quadctl::Vec3 est_pos = quadctl::Vec3::Zero(), est_vel = quadctl::Vec3::Zero();
+  quadctl::Mat3 est_R = quadctl::Mat3::Identity();
 };
 
 template <int L>
@@ -53,6 +58,7 @@ class ScenarioMetrics {
     if (!s.command_finite) ++bad_cmd_;
     if (s.ts < -1e-9) return;
     estimates_ = s.estimates;
+    if (s.has_est) addEstimate(s);
     if (!have_start_) {
       p_start_ = s.base_pos;
       foot_start_ = s.foot_pos;
@@ -67,7 +73,7 @@ class ScenarioMetrics {
       amp_ref_[a] = std::max(amp_ref_[a], std::abs(s.rpy_ref[a]));
       amp_meas_[a] = std::max(amp_meas_[a], std::abs(s.rpy[a]));
     }
-    const double ef = s.command.lin.x() - s.v_fwd, el = s.command.lin.y() - s.v_lat, ey = s.command.ang.z() - s.yaw_rate;
+    const double ef = s.command.lin_vel.x() - s.v_fwd, el = s.command.lin_vel.y() - s.v_lat, ey = s.command.ang_vel.z() - s.yaw_rate;
     fwd_sq_ += ef * ef;
     lat_sq_ += el * el;
     yaw_sq_ += ey * ey;
@@ -146,6 +152,17 @@ class ScenarioMetrics {
     M["ctrl_time_max_ms"] = 1e3 * ctrl_max_;
     M["max_deviation_m"] = max_dev_;
     M["base_drift_m"] = have_start_ ? last_dist_ : NAN;
+    if (est_n_ > 0) {
+      // Estimated vs true (docs/simulation.md): the estimator in the loop.
+      M["est_velocity_rms_error_mps"] = std::sqrt(est_v_sq_ / est_n_);
+      M["est_height_rms_error_m"] = std::sqrt(est_h_sq_ / est_n_);
+      M["est_height_max_error_m"] = est_h_max_;
+      M["est_tilt_rms_error_rad"] = std::sqrt(est_tilt_sq_ / est_n_);
+      M["est_yaw_drift_rad"] = est_yaw_last_ - est_yaw0_;
+      M["est_position_drift_m"] = est_drift_;
+      M["distance_walked_m"] = walked_;
+      M["est_position_drift_per_m"] = walked_ > 0.5 ? est_drift_ / walked_ : NAN;
+    }
     if (sc_.gait == 0) M["max_foot_slip_m"] = slip_;
     if (!pushes_.empty()) {
       // A kick whose return window ends after a run shortened by --duration is
@@ -191,6 +208,32 @@ class ScenarioMetrics {
   double h_ = 0, h_all_ = 0, tr_ = 0;
   long sat_ = 0, qp_fail_ = 0, safe_ = 0, bad_cmd_ = 0;
   std::array<double, 4> estimates_{NAN, NAN, NAN, NAN};
+  // Estimated vs true.
+  long est_n_ = 0;
+  double est_v_sq_ = 0, est_h_sq_ = 0, est_h_max_ = 0, est_tilt_sq_ = 0;
+  double est_yaw0_ = 0, est_yaw_last_ = 0, est_drift_ = 0, walked_ = 0;
+  quadctl::Vec3 est_e0_ = quadctl::Vec3::Zero(), p_prev_ = quadctl::Vec3::Zero();
+
+  void addEstimate(const TickSample<L>& s) {
+    const quadctl::Vec3 e = s.est_pos - s.base_pos;
+    const quadctl::Vec3 eR = quadctl::logSO3(s.R.transpose() * s.est_R);  // body-frame rotation error
+    const double yaw_err = std::remainder(quadctl::yawOf(s.est_R) - quadctl::yawOf(s.R), 2.0 * M_PI);
+    if (est_n_ == 0) {
+      est_e0_ = e;
+      est_yaw0_ = yaw_err;
+      p_prev_ = s.base_pos;
+    }
+    ++est_n_;
+    est_v_sq_ += (s.est_vel - s.base_vel).squaredNorm();
+    est_h_sq_ += e.z() * e.z();
+    est_h_max_ = std::max(est_h_max_, std::abs(e.z()));
+    est_tilt_sq_ += eR.template head<2>().squaredNorm();
+    est_yaw_last_ = est_yaw0_ + std::remainder(yaw_err - est_yaw0_, 2.0 * M_PI);
+    est_drift_ = (e - est_e0_).template head<2>().norm();  // horizontal, since the scenario started
+    walked_ += (s.base_pos - p_prev_).template head<2>().norm();
+    p_prev_ = s.base_pos;
+  }
+
   std::set<int> gaits_;
   double fz_max_ = 0, fz_sum_ = 0;
   long fz_n_ = 0;

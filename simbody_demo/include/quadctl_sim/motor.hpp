@@ -23,24 +23,14 @@
 #include <algorithm>
 #include <vector>
 
+#include "quadctl/control/joint_command.hpp"
 #include "quadctl_sim/plant.hpp"
 
 namespace quadctl_sim {
 
-/// What the controller sends to the drivers (one value per joint).
-template <int NJ>
-struct MotorCommand {
-  using JV = Eigen::Matrix<double, NJ, 1>;
-  JV q_des = JV::Zero();
-  JV v_des = JV::Zero();
-  JV tau_ff = JV::Zero();
-  JV kp = JV::Zero();
-  JV kd = JV::Zero();
-
-  bool allFinite() const {
-    return q_des.allFinite() && v_des.allFinite() && tau_ff.allFinite() && kp.allFinite() && kd.allFinite();
-  }
-};
+/// What the controller sends to the drivers: quadctl's JointCommand
+/// {q_des, v_des, tau_ff, Kp, Kd} per joint (control/joint_command.hpp).
+using quadctl::control::JointCommand;
 
 /// Force::Custom implementation of NJ joint drivers on one-dof mobilizers.
 template <int NJ>
@@ -54,11 +44,11 @@ class MotorForceImpl : public SimTK::Force::Custom::Implementation {
         advance_(advance_q_des) {}
 
   /// Latch a new command at time t0 (held until the next call).
-  void setCommand(const MotorCommand<NJ>& c, double t0) {
+  void setCommand(const JointCommand<NJ>& c, double t0) {
     cmd_ = c;
     t0_ = t0;
   }
-  const MotorCommand<NJ>& command() const { return cmd_; }
+  const JointCommand<NJ>& command() const { return cmd_; }
   double commandTime() const { return t0_; }
   void setEnabled(bool on) { enabled_ = on; }
 
@@ -101,7 +91,7 @@ class MotorForceImpl : public SimTK::Force::Custom::Implementation {
   PlantConfig plant_;
   bool advance_ = true;
   bool enabled_ = true;
-  MotorCommand<NJ> cmd_;
+  JointCommand<NJ> cmd_;
   double t0_ = 0.0;
 };
 

@@ -42,6 +42,12 @@ class PipelineController : public ControllerBase<ModelT> {
   const typename Pipe::LowState& lastLowState() const { return *ls_; }
 
   std::string name() const override { return label_; }
+  double startupTime() const override {
+    const auto& c = pipe_.config();
+    const auto& su = c.startup;
+    const double cal = c.calibrate_at_start ? 0.002 * c.state.calibration_ticks + 0.1 : 0.0;
+    return cal + su.ramp_time + su.move_time + su.hold_time + su.handover_time + 0.1;
+  }
   JV nominalJoints() const override { return pipe_.controller().config().q_nominal; }
   double nominalHeight() const override { return pipe_.controller().config().base_height; }
   std::vector<std::string> stageNames() const override {
@@ -59,7 +65,7 @@ class PipelineController : public ControllerBase<ModelT> {
 
   void reset(const ControllerInput<ModelT>&) override { io_.reset(); }
 
-  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand& cmd) override {
+  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const MotionCommand& cmd) override {
     if (in.measurement) {
       ls_ = &io_.read(*in.measurement);
     } else {
@@ -75,11 +81,7 @@ class PipelineController : public ControllerBase<ModelT> {
       ls_ = &fallback_;
     }
     if (auto_stand && pipe_.mode() == quadctl::control::PipelineMode::Passive) pipe_.requestStandUp();
-    cc_.lin_vel = cmd.lin;
-    cc_.ang_vel = cmd.ang;
-    cc_.gait.reset();
-    if (cmd.gait >= 0) cc_.gait = static_cast<quadctl::planner::GaitType>(cmd.gait);
-    const auto& lc = pipe_.tick(*ls_, cc_);
+    const auto& lc = pipe_.tick(*ls_, cmd);
     auto& o = out_;
     o.cmd.q_des = lc.q_des;
     o.cmd.v_des = lc.dq_des;
@@ -110,6 +112,14 @@ class PipelineController : public ControllerBase<ModelT> {
     o.qp_failed = pd.controller_ran && ctl.diagnostics().reason == quadctl::control::SafetyReason::WbcFailed;
     for (int i = 0; i < quadctl::control::kPipelineStageCount && i < kMaxStages; ++i) o.stage_time[i] = 1e-6 * pd.stage_us[i];
     o.total_time = 1e-6 * pd.stage_us[static_cast<int>(quadctl::control::PipelineStage::Total)];
+    const auto& est = pipe_.stateEstimator();
+    o.has_state_estimate = true;
+    o.est_base_pos = est.q().template head<3>();
+    o.est_base_vel = est.v().template head<3>();
+    o.est_R = quadctl::rotationFromQuat(quadctl::baseQuaternion<ModelT>(est.q()));
+    const auto& cd = ctl.diagnostics();
+    o.estimates = {cd.joint_damping_estimate, cd.joint_coulomb_estimate, cd.disturbance.template head<3>().norm(),
+                   cd.disturbance.template tail<3>().norm()};
     return o;
   }
 
@@ -119,7 +129,6 @@ class PipelineController : public ControllerBase<ModelT> {
   std::string label_;
   typename Pipe::LowState fallback_;
   const typename Pipe::LowState* ls_ = &fallback_;
-  quadctl::control::ControllerCommand cc_;
   ControllerOutput<ModelT> out_;
 };
 

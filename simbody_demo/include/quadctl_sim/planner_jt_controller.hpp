@@ -96,16 +96,12 @@ class PlannerJtController : public ControllerBase<ModelT> {
     planner_->reset(ms_);
   }
 
-  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand& cmd) override {
+  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const MotionCommand& cmd) override {
     using clk = std::chrono::steady_clock;
     const auto t0 = clk::now();
     measure(in);
     const auto t1 = clk::now();
-    quadctl::planner::MotionCommand mc;
-    mc.v_cmd = cmd.lin;
-    mc.w_cmd = cmd.ang;
-    if (cmd.gait >= 0) mc.gait = static_cast<quadctl::planner::GaitType>(cmd.gait);
-    const auto& po = planner_->update(ms_, mc);
+    const auto& po = planner_->update(ms_, cmd);
     const auto t2 = clk::now();
     auto& o = out_;
     o.cmd.q_des = in.q.template tail<nj>();

@@ -166,16 +166,12 @@ class QuadctlController : public ControllerBase<ModelT> {
 
   void reset(const ControllerInput<ModelT>&) override { ctl_.reset(); }
 
-  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand& cmd) override {
+  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const MotionCommand& cmd) override {
     st_.q = in.q;
     st_.v = in.v;
     st_.contact = in.contact;
     st_.time = in.t;
-    cc_.lin_vel = cmd.lin;
-    cc_.ang_vel = cmd.ang;
-    cc_.gait.reset();
-    if (cmd.gait >= 0) cc_.gait = static_cast<quadctl::planner::GaitType>(cmd.gait);
-    const auto& jc = ctl_.tick(st_, cc_);
+    const auto& jc = ctl_.tick(st_, cmd);
     auto& o = out_;
     o.cmd.q_des = jc.q_des;
     o.cmd.v_des = jc.v_des;
@@ -213,7 +209,6 @@ class QuadctlController : public ControllerBase<ModelT> {
   Ctl ctl_;
   std::string label_;
   typename Ctl::State st_;
-  typename Ctl::Command cc_;
   ControllerOutput<ModelT> out_;
 };
 

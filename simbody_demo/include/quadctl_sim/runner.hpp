@@ -96,7 +96,7 @@ void writeMetricsJson(const std::string& path, const Scenario& sc, const Control
     else
       j.num(k, kv.second);
   }
-  j.num("settle_s", opt.settle);
+  j.num("settle_s", opt.settle);  // plus the controller's startupTime()
   j.num("control_dt_s", opt.sim.control_dt);
   j.str("integrator", toString(opt.sim.integrator));
   j.num("integrator_accuracy", opt.sim.accuracy);
@@ -156,6 +156,9 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   res.scenario = sc.name;
   const double duration = opt.duration > 0 ? std::min(opt.duration, sc.duration) : sc.duration;
   const double dt = opt.sim.control_dt;
+  // A controller with a start-up (the Pipeline stands up first) gets that
+  // much more settle time before the scenario clock starts.
+  const double settle = opt.settle + ctrl.startupTime();
 
   SimConfig simcfg = opt.sim;
   if (opt.fall_height_ratio > 0.0) simcfg.fall_height = opt.fall_height_ratio * ctrl.nominalHeight();
@@ -167,7 +170,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   Cfg q0 = quadctl::neutralConfiguration(model);
   q0.template tail<nj>() = ctrl.nominalJoints();
   q0[2] = sim.standingBaseHeight(q0);
-  sim.initialize(q0, Tan::Zero(), MotorCommand<nj>());
+  sim.initialize(q0, Tan::Zero(), JointCommand<nj>());
   {
     ControllerInput<ModelT> in0 = sensor.read(sim.measure());
     in0.contact.fill(true);
@@ -178,7 +181,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   // delivers exactly magnitude * duration.
   std::vector<Push> pushes = sc.pushes;
   for (auto& p : pushes) {
-    p.start = std::round((p.start + opt.settle) / dt) * dt;
+    p.start = std::round((p.start + settle) / dt) * dt;
     p.duration = std::round(p.duration / dt) * dt;
   }
 
@@ -188,8 +191,8 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
 
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
-  const long n_ticks = static_cast<long>(std::llround((opt.settle + duration) / dt));
-  MotorCommand<nj> last_cmd;
+  const long n_ticks = static_cast<long>(std::llround((settle + duration) / dt));
+  JointCommand<nj> last_cmd;
   bool have_cmd = false;
   Mat3 R_own = Mat3::Identity();
   bool own_init = false;
@@ -197,7 +200,7 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
 
   for (long k = 0; k <= n_ticks; ++k) {
     const double t = sim.measure().t;
-    const double ts = t - opt.settle;
+    const double ts = t - settle;
     const FallStatus fs = sim.checkFall();
     if (fs.fell) {
       res.fell = true;
@@ -206,13 +209,17 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
     }
     if (k == n_ticks) break;
     const ControllerInput<ModelT>& in = sensor.read(sim.measure());
-    const VelocityCommand vc = sc.command(ts);
+    const MotionCommand vc = sc.command(ts);
 
     const auto tc0 = std::chrono::steady_clock::now();
     const ControllerOutput<ModelT>& out = ctrl.tick(in, vc);
     const double tctrl = std::chrono::duration<double>(std::chrono::steady_clock::now() - tc0).count();
     TickSample<L> s;
     s.estimates = out.estimates;
+    s.has_est = out.has_state_estimate;
+    s.est_pos = out.est_base_pos;
+    s.est_vel = out.est_base_vel;
+    s.est_R = out.est_R;
     s.command_finite = out.cmd.allFinite();
     if (s.command_finite) {
       last_cmd = out.cmd;
@@ -242,16 +249,17 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
       R_own = R;
       own_init = true;
     } else {
-      R_own = R_own * quadctl::expSO3(vc.ang * dt);
+      R_own = R_own * quadctl::expSO3(vc.ang_vel * dt);
     }
     const Mat3 R_ref = out.has_reference ? out.R_ref : R_own;
     Vec3 rpy_ref = quadctl::rpyFromRotation(R_ref);
     rpy_ref.z() = yaw_ref_unwrap(rpy_ref.z());
-    const Vec3 w_ref_body = out.has_reference ? Vec3(R_ref.transpose() * out.omega_ref) : vc.ang;
+    const Vec3 w_ref_body = out.has_reference ? Vec3(R_ref.transpose() * out.omega_ref) : vc.ang_vel;
 
     s.t = t;
     s.ts = ts;
     s.base_pos = mm.q.template head<3>();
+    s.base_vel = vw;
     s.R = R;
     s.rpy = rpy;
     s.rpy_ref = rpy_ref;
@@ -281,12 +289,12 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
       const Vec3 pref = out.has_reference ? out.com_ref : Vec3(q0.x(), q0.y(), ctrl.nominalHeight());
       log.set("t", t);
       log.set("ts", ts);
-      log.set("cmd_vx", vc.lin.x());
-      log.set("cmd_vy", vc.lin.y());
-      log.set("cmd_wx", vc.ang.x());
-      log.set("cmd_wy", vc.ang.y());
-      log.set("cmd_wz", vc.ang.z());
-      log.set("cmd_gait", vc.gait);
+      log.set("cmd_vx", vc.lin_vel.x());
+      log.set("cmd_vy", vc.lin_vel.y());
+      log.set("cmd_wx", vc.ang_vel.x());
+      log.set("cmd_wy", vc.ang_vel.y());
+      log.set("cmd_wz", vc.ang_vel.z());
+      log.set("cmd_gait", vc.gait ? static_cast<int>(*vc.gait) : -1);
       log.set("has_ref", out.has_reference);
       log.set("ref_x", pref.x());
       log.set("ref_y", pref.y());
@@ -347,13 +355,13 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   res.rtf = wall > 0 ? res.sim_time / wall : 0;
   auto& M = res.m;
   M["sim_time_s"] = res.sim_time;
-  M["scenario_time_s"] = std::max(0.0, res.sim_time - opt.settle);
+  M["scenario_time_s"] = std::max(0.0, res.sim_time - settle);
   M["wall_time_s"] = wall;
   M["real_time_factor"] = res.rtf;
   M["cpu_time_s"] = cpu;
   M["real_time_factor_cpu"] = cpu > 0 ? res.sim_time / cpu : 0;
   M["ticks"] = static_cast<double>(sim.ticks());
-  metrics.finish(M, opt.settle, duration);
+  metrics.finish(M, settle, duration);
   const std::vector<std::string> stages = ctrl.stageNames();
   const double nw = std::max<long>(1, metrics.samples());
   for (size_t i = 0; i < stages.size() && i < static_cast<size_t>(kMaxStages); ++i)

@@ -84,12 +84,12 @@ struct Scenario {
   std::vector<TorqueStep> torques;
   double min_stiffness_roll_pitch = 30.0;  ///< N m/rad
 
-  VelocityCommand command(double ts) const {
-    VelocityCommand c;
+  MotionCommand command(double ts) const {
+    MotionCommand c;
     if (ts < 0) return c;
-    c.lin = quadctl::Vec3(vx(ts), vy(ts), 0.0);
-    c.ang = quadctl::Vec3(wx(ts), wy(ts), wz(ts));
-    c.gait = gait;
+    c.lin_vel = quadctl::Vec3(vx(ts), vy(ts), 0.0);
+    c.ang_vel = quadctl::Vec3(wx(ts), wy(ts), wz(ts));
+    if (gait >= 0) c.gait = static_cast<quadctl::planner::GaitType>(gait);
     return c;
   }
 };

@@ -50,6 +50,9 @@ class Sensor {
     } else {
       out_ = cur;
     }
+    // The raw measurement of now, for controllers that simulate their own
+    // sensors from it (pipeline_controller.hpp: SimRobotIo).
+    out_.measurement = &m;
     return out_;
   }
 

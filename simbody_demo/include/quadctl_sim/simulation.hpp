@@ -130,7 +130,7 @@ class Simulation {
   using Cfg = typename ModelT::ConfigVector;
   using Tan = typename ModelT::TangentVector;
   using JV = typename ModelT::JointVector;
-  using Command = MotorCommand<nj>;
+  using Command = JointCommand<nj>;
 
   /// `model` is the controller's model; the plant is built from it with the
   /// errors of cfg.plant (plant.hpp).

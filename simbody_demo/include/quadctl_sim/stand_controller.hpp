@@ -65,7 +65,7 @@ class StandController : public ControllerBase<ModelT> {
     t0_ = in.t;
   }
 
-  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const VelocityCommand&) override {
+  const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const MotionCommand&) override {
     const auto t_start = std::chrono::steady_clock::now();
     auto& o = out_;
     double a = p_.stand_up_time > 0 ? std::clamp((in.t - t0_) / p_.stand_up_time, 0.0, 1.0) : 1.0;
