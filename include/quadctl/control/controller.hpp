@@ -90,7 +90,7 @@ class Controller {
     Config c = configured(model_, cfg);
     cfg_ = c;
     planner_ = Planner(cfg_.planner);
-    wbc_ = Wbc(model_, cfg_.wbc);
+    wbc_.reset(cfg_.wbc);  // in place: Wbc(model_, cfg) would be a ~430 KB temporary on the stack
     safety_ = SafetySupervisor(cfg_.safety);
     frozen_.c = cfg_;
     valid_gains_ = cfg_.gains;
