@@ -56,8 +56,10 @@ demo() {
         -DQUADCTL_BUILD_TESTS=OFF -DQUADCTL_BUILD_BENCH=OFF
   cmake --build "$build/demo-build" -j"$jobs" --target quadctl_sim
   stage "run twist, turn, gaits and push on the A1"
-  # The default plant is "realistic" (docs/robustness.md): not every target
-  # is met on it yet, so a missed target is reported, not a script failure.
+  # The default plant is "realistic" (docs/robustness.md) and the default
+  # controller the Pipeline on simulated sensors (docs/simulation.md); the
+  # four targets are met there, but the demo is a demonstration, not a test
+  # stage: a missed target is reported, not a script failure.
   "$build/demo-build/simbody_demo/quadctl_sim" --scenario all --out "$build/demo" ||
     echo "== some targets were missed on the realistic plant (see above and docs/robustness.md);" \
          "'--plant ideal' runs the controller's own model"
