@@ -15,6 +15,7 @@
 
 #include "quadctl/control/pipeline.hpp"
 #include "quadctl_sim/controller_interface.hpp"
+#include "quadctl_sim/quadctl_controller.hpp"
 #include "quadctl_sim/robot_io.hpp"
 
 namespace quadctl_sim {
@@ -56,12 +57,7 @@ class PipelineController : public ControllerBase<ModelT> {
       n.push_back(quadctl::control::toString(static_cast<quadctl::control::PipelineStage>(i)));
     return n;
   }
-  std::vector<std::string> gaitNames() const override {
-    std::vector<std::string> n;
-    for (int g = 0; g < quadctl::planner::kGaitCount; ++g)
-      n.push_back(quadctl::planner::gaitName(static_cast<quadctl::planner::GaitType>(g)));
-    return n;
-  }
+  std::vector<std::string> gaitNames() const override { return quadctlGaitNames(); }
 
   void reset(const ControllerInput<ModelT>&) override { io_.reset(); }
 
@@ -90,26 +86,12 @@ class PipelineController : public ControllerBase<ModelT> {
     o.cmd.kd = lc.kd;
     const auto& pd = pipe_.diagnostics();
     const auto& ctl = pipe_.controller();
-    const auto& po = ctl.planner().output();
+    if (pd.controller_ran) fillFromController(ctl, o);
     o.has_reference = pd.controller_ran && ctl.diagnostics().planner_ran;
-    if (o.has_reference) {
-      o.com_ref = po.com_pos;
-      o.com_vel_ref = po.com_vel;
-      o.R_ref = po.R;
-      o.omega_ref = po.omega;
-      for (int l = 0; l < L; ++l) {
-        o.stance_ref[l] = po.stance[l];
-        o.phase[l] = po.phase[l];
-        o.foot_ref[l] = po.foot_pos[l];
-        o.force_ref[l] = po.force[l];
-      }
-      o.gait = static_cast<int>(po.gait);
-      o.force_wbc = ctl.wholeBodyController().solution().force;
-    }
     o.safe_mode = pd.mode != quadctl::control::PipelineMode::Active || pd.controller_safe_mode;
     o.safety_reason = pd.latched != quadctl::control::GuardFault::None ? 100 + static_cast<int>(pd.latched)
                                                                          : static_cast<int>(ctl.diagnostics().reason);
-    o.qp_failed = pd.controller_ran && ctl.diagnostics().reason == quadctl::control::SafetyReason::WbcFailed;
+    if (!pd.controller_ran) o.qp_failed = false;
     for (int i = 0; i < quadctl::control::kPipelineStageCount && i < kMaxStages; ++i) o.stage_time[i] = 1e-6 * pd.stage_us[i];
     o.total_time = 1e-6 * pd.stage_us[static_cast<int>(quadctl::control::PipelineStage::Total)];
     const auto& est = pipe_.stateEstimator();
@@ -117,9 +99,6 @@ class PipelineController : public ControllerBase<ModelT> {
     o.est_base_pos = est.q().template head<3>();
     o.est_base_vel = est.v().template head<3>();
     o.est_R = quadctl::rotationFromQuat(quadctl::baseQuaternion<ModelT>(est.q()));
-    const auto& cd = ctl.diagnostics();
-    o.estimates = {cd.joint_damping_estimate, cd.joint_coulomb_estimate, cd.disturbance.template head<3>().norm(),
-                   cd.disturbance.template tail<3>().norm()};
     return o;
   }
 

@@ -14,6 +14,44 @@
 
 namespace quadctl_sim {
 
+/// quadctl's gait names, indexed by GaitType (ControllerOutput::gait).
+inline std::vector<std::string> quadctlGaitNames() {
+  std::vector<std::string> n;
+  for (int g = 0; g < quadctl::planner::kGaitCount; ++g)
+    n.push_back(quadctl::planner::gaitName(static_cast<quadctl::planner::GaitType>(g)));
+  return n;
+}
+
+/// What the harness logs of a quadctl Controller after its tick (this
+/// adapter's and the Pipeline's): the planner's references, the WBC's
+/// contact forces, the identified friction and disturbance, QP failures
+/// (WBC or the planner's force QP falling back) and the safe mode.
+template <class ModelT, class Ctl>
+void fillFromController(const Ctl& ctl, ControllerOutput<ModelT>& o) {
+  const auto& dg = ctl.diagnostics();
+  const auto& po = ctl.planner().output();
+  o.estimates = {dg.joint_damping_estimate, dg.joint_coulomb_estimate, dg.disturbance.template head<3>().norm(),
+                 dg.disturbance.template tail<3>().norm()};
+  o.has_reference = dg.planner_ran;
+  if (dg.planner_ran) {
+    o.com_ref = po.com_pos;
+    o.com_vel_ref = po.com_vel;
+    o.R_ref = po.R;
+    o.omega_ref = po.omega;
+    for (int l = 0; l < ModelT::kLegs; ++l) {
+      o.stance_ref[l] = po.stance[l];
+      o.phase[l] = po.phase[l];
+      o.foot_ref[l] = po.foot_pos[l];
+      o.force_ref[l] = po.force[l];
+    }
+    o.gait = static_cast<int>(po.gait);
+  }
+  o.force_wbc = ctl.wholeBodyController().solution().force;
+  o.safety_reason = static_cast<int>(dg.reason);
+  o.qp_failed = dg.reason == quadctl::control::SafetyReason::WbcFailed || dg.planner.force_fallback;
+  o.safe_mode = dg.safe_mode;
+}
+
 template <class ModelT>
 class QuadctlController : public ControllerBase<ModelT> {
  public:
@@ -157,12 +195,7 @@ class QuadctlController : public ControllerBase<ModelT> {
       n.push_back(quadctl::control::toString(static_cast<quadctl::control::Stage>(i)));
     return n;
   }
-  std::vector<std::string> gaitNames() const override {
-    std::vector<std::string> n;
-    for (int g = 0; g < quadctl::planner::kGaitCount; ++g)
-      n.push_back(quadctl::planner::gaitName(static_cast<quadctl::planner::GaitType>(g)));
-    return n;
-  }
+  std::vector<std::string> gaitNames() const override { return quadctlGaitNames(); }
 
   void reset(const ControllerInput<ModelT>&) override { ctl_.reset(); }
 
@@ -178,28 +211,8 @@ class QuadctlController : public ControllerBase<ModelT> {
     o.cmd.tau_ff = jc.tau_ff;
     o.cmd.kp = jc.kp;
     o.cmd.kd = jc.kd;
+    fillFromController(ctl_, o);
     const auto& dg = ctl_.diagnostics();
-    const auto& po = ctl_.planner().output();
-    o.estimates = {dg.joint_damping_estimate, dg.joint_coulomb_estimate, dg.disturbance.template head<3>().norm(),
-                   dg.disturbance.template tail<3>().norm()};
-    o.has_reference = dg.planner_ran;
-    if (dg.planner_ran) {
-      o.com_ref = po.com_pos;
-      o.com_vel_ref = po.com_vel;
-      o.R_ref = po.R;
-      o.omega_ref = po.omega;
-      for (int l = 0; l < L; ++l) {
-        o.stance_ref[l] = po.stance[l];
-        o.phase[l] = po.phase[l];
-        o.foot_ref[l] = po.foot_pos[l];
-        o.force_ref[l] = po.force[l];
-      }
-      o.gait = static_cast<int>(po.gait);
-    }
-    o.force_wbc = ctl_.wholeBodyController().solution().force;
-    o.safety_reason = static_cast<int>(dg.reason);
-    o.qp_failed = dg.reason == quadctl::control::SafetyReason::WbcFailed || dg.planner.force_fallback;
-    o.safe_mode = dg.safe_mode;
     for (int i = 0; i < quadctl::control::kStageCount && i < kMaxStages; ++i) o.stage_time[i] = 1e-6 * dg.stage_us[i];
     o.total_time = 1e-6 * dg.stage_us[static_cast<int>(quadctl::control::Stage::Total)];
     return o;
