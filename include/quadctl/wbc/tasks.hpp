@@ -88,6 +88,7 @@ void contactForceRegularisationTask(int nv, const ContactSet<Legs>& cs, const st
 
 /// A diagonal gain on world axes: k o e.
 struct WorldAxesGain {
+  /// The gain applied to an error e (world axes): k o e.
   Vec3 operator()(const Vec3& k, const Vec3& e) const { return k.cwiseProduct(e); }
 };
 
@@ -99,13 +100,16 @@ struct WorldAxesGain {
 /// with kbar = (k_x + k_y) / 2, kdif = (k_x - k_y) / 2. Written so, equal
 /// x / y gains give exactly k o e (kdif = 0), bit for bit the world-axis gain.
 struct HeadingAxesGain {
-  double cos2 = 1.0, sin2 = 0.0;  ///< cos 2 psi, sin 2 psi
+  double cos2 = 1.0;  ///< cos 2 psi
+  double sin2 = 0.0;  ///< sin 2 psi
+  /// The heading of the measured base orientation R (base to world).
   explicit HeadingAxesGain(const Mat3& R) {
     const double h = std::hypot(R(0, 0), R(1, 0));
     const double c = h > 0.0 ? R(0, 0) / h : 1.0, s = h > 0.0 ? R(1, 0) / h : 0.0;  // yaw undefined at +-90 deg pitch
     cos2 = c * c - s * s;
     sin2 = 2.0 * c * s;
   }
+  /// The gain applied to a world-frame error e: Rz diag(k) Rz^T e.
   Vec3 operator()(const Vec3& k, const Vec3& e) const {
     const double kbar = 0.5 * (k.x() + k.y()), kdif = 0.5 * (k.x() - k.y());
     return Vec3(kbar * e.x() + kdif * (cos2 * e.x() + sin2 * e.y()), kbar * e.y() + kdif * (sin2 * e.x() - cos2 * e.y()),
