@@ -92,20 +92,31 @@ class KinematicInertialEstimator {
       P_.template block<3, 3>(6 + 3 * l, 6 + 3 * l).diagonal().array() += dt * s * s;
     }
 
-    // Measurement model y = H x; H is built once (constructor), only the
-    // noise depends on the contact state.
-    Eigen::Matrix<double, ny, 1> y, r;
+    // Measurement model y = H x, H made of identity blocks (file comment):
+    // rows 3l..3l+2 = f_l - p, 3L+3l.. = v, 6L+l = f_l.z.  H x, H P and
+    // H P H' are gathered from blocks instead of dense products with H.
+    Eigen::Matrix<double, ny, 1> r, e;
+    const double sw = settings.swing_noise * settings.swing_noise;
     for (int l = 0; l < Legs; ++l) {
-      y.template segment<3>(3 * l) = m.foot_rel_pos[l];
-      y.template segment<3>(3 * Legs + 3 * l) = -m.foot_rel_vel[l];
-      y[6 * Legs + l] = settings.ground_height;
-      const double sw = settings.swing_noise * settings.swing_noise;
+      const auto f = x_.template segment<3>(6 + 3 * l);
+      e.template segment<3>(3 * l) = m.foot_rel_pos[l] - (f - x_.template head<3>());
+      e.template segment<3>(3 * Legs + 3 * l) = -m.foot_rel_vel[l] - x_.template segment<3>(3);
+      e[6 * Legs + l] = settings.ground_height - f.z();
       r.template segment<3>(3 * l).setConstant(m.contact[l] ? std::pow(settings.kin_pos_noise, 2) : sw);
       r.template segment<3>(3 * Legs + 3 * l).setConstant(m.contact[l] ? std::pow(settings.kin_vel_noise, 2) : sw);
       r[6 * Legs + l] = m.contact[l] ? std::pow(settings.height_noise, 2) : sw;
     }
-    PHt_.noalias() = P_ * H_.transpose();
-    S_.noalias() = H_ * PHt_;
+    // HPt_ = H P (= (P H')', P symmetric), then S = H P H' from its columns.
+    for (int l = 0; l < Legs; ++l) {
+      HPt_.template middleRows<3>(3 * l) = P_.template middleRows<3>(6 + 3 * l) - P_.template topRows<3>();
+      HPt_.template middleRows<3>(3 * Legs + 3 * l) = P_.template middleRows<3>(3);
+      HPt_.row(6 * Legs + l) = P_.row(6 + 3 * l + 2);
+    }
+    for (int l = 0; l < Legs; ++l) {
+      S_.template middleCols<3>(3 * l) = HPt_.template middleCols<3>(6 + 3 * l) - HPt_.template leftCols<3>();
+      S_.template middleCols<3>(3 * Legs + 3 * l) = HPt_.template middleCols<3>(3);
+      S_.col(6 * Legs + l) = HPt_.col(6 + 3 * l + 2);
+    }
     S_.diagonal() += r;
     llt_.compute(S_);
     if (llt_.info() != Eigen::Success) {
@@ -113,11 +124,16 @@ class KinematicInertialEstimator {
       P_ = P_prev;
       return ok_ = false;
     }
-    innov_ = y - H_ * x_;
-    x_.noalias() += PHt_ * llt_.solve(innov_);
-    // Joseph-free form, symmetrised: P <- P - P H' S^-1 H P.
-    KtT_ = llt_.solve(PHt_.transpose());
-    P_.noalias() -= PHt_ * KtT_;
+    // With S = L L' and W = L^-1 H P: x += W' L^-1 innov, P -= W' W (one
+    // triangular solve instead of forming S^-1 H P; W' W is symmetric).
+    llt_.matrixL().solveInPlace(HPt_);
+    innov_ = e;
+    z_ = e;
+    llt_.matrixL().solveInPlace(z_);
+    // As axpys over the rows of W: the gemv W' z trips GCC 12's
+    // -Wmaybe-uninitialized in Eigen's AVX-512 reduction (-march=native).
+    for (int i = 0; i < ny; ++i) x_ += z_[i] * HPt_.row(i).transpose();
+    P_.noalias() -= HPt_.transpose() * HPt_;
     P_ = 0.5 * (P_ + P_.transpose()).eval();
     if (!x_.allFinite() || !P_.allFinite()) {
       x_ = x_prev;
@@ -128,13 +144,6 @@ class KinematicInertialEstimator {
   }
 
   KinematicInertialEstimator() {
-    H_.setZero();
-    for (int l = 0; l < Legs; ++l) {
-      H_.template block<3, 3>(3 * l, 0) = -Mat3::Identity();
-      H_.template block<3, 3>(3 * l, 6 + 3 * l) = Mat3::Identity();
-      H_.template block<3, 3>(3 * Legs + 3 * l, 3) = Mat3::Identity();
-      H_(6 * Legs + l, 6 + 3 * l + 2) = 1.0;
-    }
     std::array<Vec3, Legs> zero;
     for (auto& f : zero) f.setZero();
     reset(Vec3::Zero(), Vec3::Zero(), zero);
@@ -151,9 +160,8 @@ class KinematicInertialEstimator {
  private:
   StateVector x_;
   StateMatrix P_;
-  Eigen::Matrix<double, ny, nx> H_;
-  Eigen::Matrix<double, nx, ny> PHt_;
-  Eigen::Matrix<double, ny, nx> KtT_;
+  Eigen::Matrix<double, ny, nx> HPt_;  // H P, then L^-1 H P
+  Eigen::Matrix<double, ny, 1> z_;     // L^-1 innovation
   Eigen::Matrix<double, ny, ny> S_;
   Eigen::Matrix<double, ny, 1> innov_ = Eigen::Matrix<double, ny, 1>::Zero();
   Eigen::LLT<Eigen::Matrix<double, ny, ny>> llt_;
