@@ -1,7 +1,7 @@
 // quadctl_sim: the paper's Sect. 4 experiments on a simulated Unitree A1
 // or Go2 (--robot, robots.hpp).
 //
-//   quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,all} --out DIR
+//   quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,stiffness,standup,outage,all} --out DIR
 //               [--duration S] [--no-plots] [--noise] [--mu MU]
 //               [--controller {quadctl,pipeline,planner-jt,stand,limp}] [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}]
 //               [--accuracy A] [--settle S] [--log-every N] [--hold-qdes]
@@ -73,7 +73,8 @@ void usage() {
                "                   [--tau-scale F] [--kick {stand,trot,walk} {left,right,front,back} IMPULSE_NS]\n"
                "                   [--lenient-modes] [--set KEY=VALUE ...] (quadctl controller, see quadctl_controller.hpp)\n"
                "                   [--ctrl-damping NMS] [--ctrl-friction NM] [--ctrl-armature KGM2] (controller's actuator model)\n"
-               "scenarios: twist, turn, gaits, push, stand, stiffness (and kick via --kick)\n");
+               "scenarios: twist, turn, gaits, push, stand, stiffness, standup, outage (and kick via --kick)\n"
+               "  standup, outage: the pipeline controller's stand-up from lying and its stale-state watchdog\n");
 }
 
 bool makeDir(const std::string& d) {
@@ -144,7 +145,7 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
     if (name == "pipeline") {
       // The scenarios start standing and the simulated trunk has no contact
       // geometry: the Pipeline stands up from there at once (no IMU bias
-      // calibration in Passive, a short gain ramp), as in tests/sim/test_pipeline_sim.
+      // calibration in Passive, a short gain ramp); --scenario standup starts lying.
       using PC = PipelineController<A1>;
       auto pcfg = PC::Pipe::defaultConfig(model, cfg);
       pcfg.calibrate_at_start = false;
@@ -382,6 +383,27 @@ int main(int argc, char** argv) {
                   fmt(g("rms_forward_speed_error_mps")).c_str(), fmt(g("rms_yaw_rate_error_radps")).c_str(),
                   fmt(g("max_height_error_m")).c_str(), fmt(g("max_torque_ratio"), "%.2f").c_str(),
                   fmt(g("return_distance_m")).c_str(), g("qp_failures"), r.rtf);
+    }
+    // The start-up and stale-state scenarios' own figures.
+    for (const auto& r : results) {
+      auto g = [&](const char* k) {
+        auto it = r.m.find(k);
+        return it == r.m.end() ? NAN : it->second;
+      };
+      if (r.m.count("standup_handover_time_s"))
+        std::printf("%-6s stand-up from %s m: hand-over at %s s, height error %s m, peak |tau| %s N m, "
+                    "max torque step %s N m/tick\n",
+                    r.scenario.c_str(), fmt(g("standup_start_height_m")).c_str(), fmt(g("standup_handover_time_s"), "%.2f").c_str(),
+                    fmt(g("standup_height_error_m"), "%.4f").c_str(), fmt(g("standup_peak_torque_Nm"), "%.1f").c_str(),
+                    fmt(g("standup_max_torque_step_Nm")).c_str());
+      if (r.m.count("outage_start_s"))
+        std::printf("%-6s outage %s s at %s s: held %s ticks, damping after %s s, final mode %s (latched: %s), "
+                    "after it max |tau_ff| %s N m, max Kp %s, max |tau applied| %s N m, height %s m%s%s\n",
+                    r.scenario.c_str(), fmt(g("outage_duration_s"), "%.3f").c_str(), fmt(g("outage_start_s"), "%.2f").c_str(),
+                    fmt(g("outage_held_ticks"), "%.0f").c_str(), fmt(g("outage_latch_delay_s")).c_str(),
+                    r.final_mode.c_str(), r.latched_fault.c_str(), fmt(g("outage_max_tau_ff_after_latch_Nm"), "%g").c_str(),
+                    fmt(g("outage_max_kp_after_latch"), "%g").c_str(), fmt(g("outage_max_applied_torque_after_latch_Nm"), "%.1f").c_str(),
+                    fmt(g("outage_final_height_m")).c_str(), r.collapse.empty() ? "" : "; came down: ", r.collapse.c_str());
     }
     std::printf("\n");
     for (size_t i = 0; i < results.size(); ++i) {

@@ -2,8 +2,8 @@
 # Simbody and quadctl::urdf are found and the Simbody demo is built.
 #
 # 1. test_sim_harness (doctest): the harness itself (standing, saturation,
-#    q_des hold, push impulse, contact sensing, fall detection);
-#    test_pipeline_sim: the Pipeline's stand-up, estimate and outage.
+#    q_des hold, push impulse, contact sensing, fall detection, the geared
+#    rotor against the analytic one-joint case, the standup / outage gates).
 # 2. CTest runs of quadctl_sim --no-plots into the build dir, checked by
 #    check_run.cmake: a scenario passes only with exit code 0 and
 #    metrics.json "pass": true, "fell": false, i.e. no fall and every target
@@ -12,12 +12,6 @@
 quadctl_add_test(test_sim_harness test_sim_harness.cpp
   LIBS quadctl::urdf SIMBODY)
 target_include_directories(test_sim_harness PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
-# The Pipeline (LowState -> contact and state estimation -> Controller ->
-# LowCommand) on simulated sensors (robot_io.hpp): stand up from lying, trot
-# in place on the estimate, a 50 ms state outage -> latched damping.
-quadctl_add_test(test_pipeline_sim test_pipeline_sim.cpp
-  LIBS quadctl::urdf SIMBODY)
-target_include_directories(test_pipeline_sim PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 
 function(quadctl_sim_test name expect)
   add_test(NAME ${name}
@@ -47,6 +41,15 @@ endforeach()
 # keep CI short.
 quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
 foreach(sc twist turn push)
+  quadctl_sim_test(sim_${sc}_realistic pass --scenario;${sc};--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
+endforeach()
+# Issue 10 through the Pipeline on the realistic plant (gates.hpp): standup =
+# from lying on the folded legs to the nominal height (within 0.03 m at the
+# hand-over, applied-torque steps <= 3 N m/tick), then trot in place 3 s on
+# the estimate (32 s CPU); outage = the state stops for 50 ms mid-trot ->
+# latched damping for a stale state, zero tau_ff and Kp after it (21 s CPU).
+# (They replace the doctest test_pipeline_sim, ideal plant, same assertions.)
+foreach(sc standup outage)
   quadctl_sim_test(sim_${sc}_realistic pass --scenario;${sc};--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
 endforeach()
 

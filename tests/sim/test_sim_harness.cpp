@@ -254,3 +254,104 @@ TEST_CASE("Go2 plant with per-joint rotors: the calf rotor turns at 6.33 x 1.917
   sim.initialize(q, A1::TangentVector::Zero(), JointCommand<12>());
   CHECK(sim.checkFall().fell);
 }
+
+TEST_CASE("geared rotor (addGearedRotor) on one pin joint: qdd = tau / (I_link + Ia), energy, gear reaction") {
+  // Issue 9: Simbody 3.7 has no armature; the plant's rotor body geared by a
+  // SpeedCoupler must act as one. One pin joint off the ground frame (tilted
+  // axis, offset link CoM), no gravity, a constant joint torque.
+  using namespace SimTK;
+  const double m = 1.3, d = 0.07, Izz_c = 4e-3;  // link: mass, CoM offset from the axis, central axis inertia
+  const double I_link = Izz_c + m * d * d;       // about the joint axis (parallel axes)
+  const double Ia = 0.01, N = 9.1, tau = 2.5;    // reflected rotor inertia, gear ratio, N m
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  const Inertia I_origin = Inertia(Vec3(2e-3, 3e-3, Izz_c)).shiftFromMassCenter(Vec3(d, 0, 0), m);
+  const Transform X_PF(Rotation(0.4, XAxis), Vec3(0.1, -0.05, 0.2));
+  MobilizedBody::Pin link(matter.Ground(), X_PF, Body::Rigid(MassProperties(m, Vec3(d, 0, 0), I_origin)), Transform());
+  const MobilizedBody::Pin rotor = addGearedRotor(matter, matter.Ground(), X_PF, link, Ia, N);
+  Force::MobilityConstantForce(forces, link, 0, tau);
+  State s = system.realizeTopology();
+  const double qd0 = 0.7;  // a moving joint: still no velocity term about a fixed axis
+  link.setOneU(s, 0, qd0);
+  rotor.setOneU(s, 0, N * qd0);
+  system.realize(s, Stage::Acceleration);
+  const double qdd = link.getOneUDot(s, 0);
+  const double qdd_expected = tau / (I_link + Ia);
+  MESSAGE("qdd " << qdd << " rad/s^2, analytic " << qdd_expected << " (without the rotor " << tau / I_link << ")");
+  CHECK(std::abs(qdd - qdd_expected) <= 1e-6 * qdd_expected);
+  CHECK(std::abs(rotor.getOneUDot(s, 0) - N * qdd) <= 1e-6 * N * qdd);
+  // Gear reaction. Simbody returns the constraint forces that the equations
+  // subtract (M udot = f - G' lambda): on the joint Ia qdd (the reflected
+  // rotor inertia's torque, tau - I_link qdd), on the rotor -I_r N qdd, N times
+  // smaller and opposite.
+  Vector_<SpatialVec> body_forces;
+  Vector mobility_forces;
+  matter.calcConstraintForcesFromMultipliers(s, s.getMultipliers(), body_forces, mobility_forces);
+  const double f_joint = mobility_forces[link.getFirstUIndex(s)], f_rotor = mobility_forces[rotor.getFirstUIndex(s)];
+  MESSAGE("constraint mobility forces: joint " << f_joint << " N m, rotor " << f_rotor << " N m");
+  CHECK(std::abs(f_joint - Ia * qdd) <= 1e-6 * Ia * qdd);
+  CHECK(std::abs(f_joint - (tau - I_link * qdd)) <= 1e-6 * Ia * qdd);
+  CHECK(std::abs(f_rotor + Ia * qdd / N) <= 1e-6 * Ia * qdd / N);
+  // Energy: from rest, the work tau q equals the kinetic energy of link and
+  // rotor, 1/2 (I_link + Ia) qd^2, the rotor's share Ia / (I_link + Ia).
+  State s0 = system.getDefaultState();
+  RungeKuttaMersonIntegrator integ(system);
+  integ.setAccuracy(1e-10);
+  integ.initialize(s0);
+  TimeStepper ts(system, integ);
+  ts.initialize(s0);
+  ts.stepTo(0.5);
+  const State& s1 = integ.getState();
+  system.realize(s1, Stage::Velocity);
+  const double q1 = link.getOneQ(s1, 0), qd1 = link.getOneU(s1, 0);
+  const double work = tau * q1, ke = system.calcKineticEnergy(s1);
+  MESSAGE("after 0.5 s: q " << q1 << " rad, work " << work << " J, kinetic energy " << ke << " J");
+  CHECK(std::abs(q1 - 0.5 * qdd_expected * 0.25) <= 1e-6 * q1);
+  CHECK(std::abs(ke - work) <= 1e-6 * work);
+  CHECK(std::abs(ke - 0.5 * (I_link + Ia) * qd1 * qd1) <= 1e-6 * ke);
+  CHECK(std::abs(rotor.getOneU(s1, 0) - N * qd1) <= 1e-6 * N * qd1);
+}
+
+TEST_CASE("standup and outage gates: each target fails when its metric misses it") {
+  // The figures of a passing run (sim_standup_realistic / sim_outage_realistic),
+  // then one metric at a time moved past its target.
+  std::map<std::string, double> su{{"non_finite_commands", 0}, {"qp_failures", 0}, {"safe_mode_ticks", 0},
+                                   {"standup_handover_time_s", 1.85}, {"standup_height_error_m", 0.0014},
+                                   {"standup_max_torque_step_Nm", 1.15}, {"standup_peak_torque_Nm", 9.4},
+                                   {"est_velocity_rms_error_mps", 0.01}, {"est_height_rms_error_m", 0.002},
+                                   {"est_tilt_rms_error_rad", 0.0014}, {"est_yaw_drift_rad", 0.008}};
+  GateInput in;
+  in.m = &su;
+  const Scenario s_up = standupScenario();
+  CHECK(evaluateGates(s_up, in).empty());
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{
+           {"standup_handover_time_s", NAN}, {"standup_height_error_m", 0.05}, {"standup_max_torque_step_Nm", 3.5},
+           {"est_yaw_drift_rad", -0.06}, {"safe_mode_ticks", 1}}) {
+    auto m = su;
+    m[key] = bad;
+    in.m = &m;
+    CHECK_MESSAGE(evaluateGates(s_up, in).size() == 1u, key);
+  }
+  std::map<std::string, double> out{{"non_finite_commands", 0}, {"qp_failures", 0}, {"safe_mode_ticks", 0},
+                                    {"outage_held_ticks", 10}, {"outage_stale_latched", 1}, {"outage_final_damping", 1},
+                                    {"outage_latch_delay_s", 0.02}, {"outage_ticks_not_damping_after_latch", 0},
+                                    {"outage_max_tau_ff_after_latch_Nm", 0}, {"outage_max_kp_after_latch", 0},
+                                    {"outage_damped_time_s", 0.528}};
+  const Scenario s_out = outageScenario();
+  in.m = &out;
+  CHECK(evaluateGates(s_out, in).empty());
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{
+           {"outage_held_ticks", 0}, {"outage_stale_latched", 0}, {"outage_final_damping", 0},
+           {"outage_latch_delay_s", NAN}, {"outage_ticks_not_damping_after_latch", 3},
+           {"outage_max_tau_ff_after_latch_Nm", 0.5}, {"outage_max_kp_after_latch", 20}, {"outage_damped_time_s", 0.2},
+           {"non_finite_commands", 1}}) {
+    auto m = out;
+    m[key] = bad;
+    in.m = &m;
+    CHECK_MESSAGE(evaluateGates(s_out, in).size() == 1u, key);
+  }
+  in.m = &out;
+  in.fell = true;  // a fall before the latch
+  CHECK(evaluateGates(s_out, in).size() == 1u);
+}

@@ -36,6 +36,19 @@ using quadctl::planner::MotionCommand;
 
 inline constexpr int kMaxStages = 8;
 
+/// The mode machine between robot and Controller, for a controller that has
+/// one (the Pipeline: start-up, watchdog, latched damping); the standup and
+/// outage scenarios are gated on it. has_modes false: no such machine.
+struct ModeStatus {
+  bool has_modes = false;
+  bool following = true;           ///< following the operator's commands (the Pipeline: Active)
+  bool damping = false;            ///< in a latched damping mode
+  bool stale_latched = false;      ///< the latched fault is a stale (missing) state
+  bool held_last = false;          ///< this tick repeated the last command (no new state)
+  const char* mode = "";           ///< mode name
+  const char* latched = "none";    ///< the latched fault's name
+};
+
 template <class ModelT>
 struct ControllerOutput {
   static constexpr int L = ModelT::kLegs;
@@ -68,6 +81,7 @@ struct ControllerOutput {
   quadctl::Vec3 est_base_pos = quadctl::Vec3::Zero();
   quadctl::Vec3 est_base_vel = quadctl::Vec3::Zero();
   quadctl::Mat3 est_R = quadctl::Mat3::Identity();
+  ModeStatus modes;  ///< start-up and latched-fault state (ModeStatus)
 };
 
 template <class ModelT>
@@ -87,6 +101,12 @@ class ControllerBase {
   /// s the controller needs before it follows commands (a stand-up); the
   /// runner adds it to the settle time.
   virtual double startupTime() const { return 0.0; }
+  /// The folded "lying" joint angles a stand-up starts from (false: the
+  /// controller has no stand-up; the standup scenario needs one).
+  virtual bool lyingJoints(typename ModelT::JointVector&) const { return false; }
+  /// Stops (false) or resumes the robot's state reaching the controller, as a
+  /// dead transport would (false: the controller has no robot interface to cut).
+  virtual bool setStateDelivery(bool) { return false; }
 };
 
 }  // namespace quadctl_sim

@@ -6,6 +6,7 @@
 // mode, and with a state estimator in the loop its velocity, height and
 // tilt errors. A run shortened by --duration skips the targets that need the
 // whole profile (reference amplitudes, every gait, unevaluated kicks).
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -64,6 +65,42 @@ inline std::vector<std::string> evaluateGates(const Scenario& sc, const GateInpu
     std::snprintf(buf, sizeof buf, "estimated tilt RMS error %.4f <= %.3f rad", get("est_tilt_rms_error_rad"),
                   kMaxEstTiltRms);
     need(get("est_tilt_rms_error_rad") <= kMaxEstTiltRms, buf);
+  }
+  if (sc.max_yaw_drift >= 0 && M.count("est_yaw_drift_rad")) {
+    std::snprintf(buf, sizeof buf, "estimated yaw drift %.4f <= %.2f rad", get("est_yaw_drift_rad"), sc.max_yaw_drift);
+    need(std::abs(get("est_yaw_drift_rad")) <= sc.max_yaw_drift, buf);
+  }
+  if (sc.start_lying) {
+    // Issue 10: from lying to the nominal height, no torque spike, then the
+    // Controller (the trot after it is gated like any run: normal mode).
+    need(!std::isnan(get("standup_handover_time_s")), "stand-up handed over to the Controller before the scenario clock");
+    std::snprintf(buf, sizeof buf, "stand-up height error at the hand-over %.4f <= %.2f m", get("standup_height_error_m"),
+                  sc.max_standup_height_error);
+    need(get("standup_height_error_m") <= sc.max_standup_height_error, buf);
+    std::snprintf(buf, sizeof buf, "stand-up max torque step %.3f <= %.1f N m/tick (peak |tau| %.1f N m)",
+                  get("standup_max_torque_step_Nm"), sc.max_standup_torque_step, get("standup_peak_torque_Nm"));
+    need(get("standup_max_torque_step_Nm") <= sc.max_standup_torque_step, buf);
+  }
+  if (sc.outage_start >= 0) {
+    // Issue 10: a stale state ends in a safe, stated mode: latched damping
+    // for a stale state, no feed-forward torque, no stiffness.
+    need(get("outage_held_ticks") >= 1, "the last command held while the state was fresh enough");
+    need(get("outage_stale_latched") == 1, "latched fault: state stale");
+    need(get("outage_final_damping") == 1, "ends in damping");
+    std::snprintf(buf, sizeof buf, "damping latched %.3f s into the %.3f s outage", get("outage_latch_delay_s"),
+                  sc.outage_duration);
+    need(get("outage_latch_delay_s") <= sc.outage_duration + 1e-9, buf);
+    std::snprintf(buf, sizeof buf, "stays in damping after the latch (%.0f ticks not)",
+                  get("outage_ticks_not_damping_after_latch"));
+    need(get("outage_ticks_not_damping_after_latch") == 0, buf);
+    std::snprintf(buf, sizeof buf, "zero feed-forward torque and stiffness after the latch (max |tau_ff| %g N m, max Kp %g)",
+                  get("outage_max_tau_ff_after_latch_Nm"), get("outage_max_kp_after_latch"));
+    need(get("outage_max_tau_ff_after_latch_Nm") == 0 && get("outage_max_kp_after_latch") == 0, buf);
+    if (in.full) {
+      std::snprintf(buf, sizeof buf, "damped for %.3f s >= %.2f s", get("outage_damped_time_s"),
+                    sc.duration - sc.outage_start - sc.outage_duration - 0.01);
+      need(get("outage_damped_time_s") >= sc.duration - sc.outage_start - sc.outage_duration - 0.01, buf);
+    }
   }
   if (sc.name == "twist") {
     const double e = get("max_orientation_error_rad");

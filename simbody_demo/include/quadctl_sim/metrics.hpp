@@ -44,6 +44,11 @@ struct TickSample {
   bool has_est = false;
   quadctl::Vec3 est_pos = quadctl::Vec3::Zero(), est_vel = quadctl::Vec3::Zero();
   quadctl::Mat3 est_R = quadctl::Mat3::Identity();
+  // Start-up and stale-state scenarios.
+  double nominal_height = 0;                 ///< the controller's nominal trunk height
+  double tau_abs_max = 0, tau_step_max = 0;  ///< N m, max |tau applied| and max |tau(k) - tau(k-1)| over the joints
+  double cmd_tau_ff_max = 0, cmd_kp_max = 0; ///< the command's max |tau_ff| and max Kp
+  ModeStatus modes;                          ///< ControllerOutput::modes
 };
 
 template <int L>
@@ -56,7 +61,15 @@ class ScenarioMetrics {
 
   void add(const TickSample<L>& s) {
     if (!s.command_finite) ++bad_cmd_;
+    last_modes_ = s.modes;
+    if (sc_.start_lying && s.ts < -1e-9) addStartup(s);
     if (s.ts < -1e-9) return;
+    // From the outage on only the outage's own metrics: the rest (tracking,
+    // estimate, modes, QP) describe the trot before it.
+    if (sc_.outage_start >= 0 && s.ts >= sc_.outage_start - 1e-9) {
+      addOutage(s);
+      return;
+    }
     estimates_ = s.estimates;
     if (s.has_est) addEstimate(s);
     if (!have_start_) {
@@ -182,6 +195,28 @@ class ScenarioMetrics {
       M["push_impulse_Ns"] = imp;
       M["pushes"] = static_cast<double>(pushes_.size());
     }
+    if (sc_.start_lying) {
+      M["standup_start_height_m"] = su_h0_;
+      M["standup_min_height_m"] = su_min_h_;
+      M["standup_handover_time_s"] = su_done_ ? su_time_ : NAN;  // simulation time (from lying)
+      M["standup_height_error_m"] = su_done_ ? su_h_err_ : NAN;
+      M["standup_peak_torque_Nm"] = su_peak_;
+      M["standup_max_torque_step_Nm"] = su_step_;
+    }
+    if (sc_.outage_start >= 0) {
+      M["outage_start_s"] = sc_.outage_start;
+      M["outage_duration_s"] = sc_.outage_duration;
+      M["outage_held_ticks"] = static_cast<double>(out_held_);
+      M["outage_latch_delay_s"] = out_latched_ ? out_latch_ts_ - sc_.outage_start : NAN;
+      M["outage_final_damping"] = out_n_ && last_modes_.damping ? 1.0 : 0.0;
+      M["outage_stale_latched"] = out_n_ && last_modes_.stale_latched ? 1.0 : 0.0;
+      M["outage_damped_time_s"] = out_latched_ ? out_last_ts_ - out_latch_ts_ : 0.0;
+      M["outage_ticks_not_damping_after_latch"] = static_cast<double>(out_undamped_);
+      M["outage_max_tau_ff_after_latch_Nm"] = out_latched_ ? out_tau_ff_ : NAN;
+      M["outage_max_kp_after_latch"] = out_latched_ ? out_kp_ : NAN;
+      M["outage_max_applied_torque_after_latch_Nm"] = out_latched_ ? out_tau_ : NAN;
+      M["outage_final_height_m"] = out_n_ ? out_h_ : NAN;
+    }
     static const char* axis[3] = {"roll", "pitch", "yaw"};
     for (size_t i = 0; i < sc_.torques.size(); ++i) {
       const TorqueStep& st = sc_.torques[i];
@@ -196,6 +231,12 @@ class ScenarioMetrics {
   const std::set<int>& gaitsSeen() const { return gaits_; }
   const std::array<double, kMaxStages>& stageSum() const { return stage_sum_; }
   long samples() const { return n_; }
+  /// The controller's mode machine at the last tick (ModeStatus).
+  const ModeStatus& lastModes() const { return last_modes_; }
+  /// The stand-up has handed over (ModeStatus::following seen in the settle).
+  bool standupDone() const { return su_done_; }
+  /// Damping was latched at or after the outage's start.
+  bool outageLatched() const { return out_latched_; }
 
  private:
   const Scenario& sc_;
@@ -213,6 +254,43 @@ class ScenarioMetrics {
   double est_v_sq_ = 0, est_h_sq_ = 0, est_h_max_ = 0, est_tilt_sq_ = 0;
   double est_yaw0_ = 0, est_yaw_last_ = 0, est_drift_ = 0, walked_ = 0;
   quadctl::Vec3 est_e0_ = quadctl::Vec3::Zero(), p_prev_ = quadctl::Vec3::Zero();
+
+  // Stand-up: everything from lying until the hand-over completes.
+  double su_h0_ = NAN, su_min_h_ = INFINITY, su_time_ = NAN, su_h_err_ = NAN, su_peak_ = 0, su_step_ = 0;
+  bool su_done_ = false;
+  void addStartup(const TickSample<L>& s) {
+    if (su_done_) return;
+    if (std::isnan(su_h0_)) su_h0_ = s.base_pos.z();
+    su_min_h_ = std::min(su_min_h_, s.base_pos.z());
+    su_peak_ = std::max(su_peak_, s.tau_abs_max);
+    su_step_ = std::max(su_step_, s.tau_step_max);
+    if (s.modes.following) {
+      su_done_ = true;
+      su_time_ = s.t;
+      su_h_err_ = std::abs(s.base_pos.z() - s.nominal_height);
+    }
+  }
+
+  // Outage: from its start to the end of the run.
+  ModeStatus last_modes_;
+  long out_n_ = 0, out_held_ = 0, out_undamped_ = 0;
+  bool out_latched_ = false;
+  double out_latch_ts_ = NAN, out_last_ts_ = NAN, out_tau_ff_ = 0, out_kp_ = 0, out_tau_ = 0, out_h_ = NAN;
+  void addOutage(const TickSample<L>& s) {
+    ++out_n_;
+    out_last_ts_ = s.ts;
+    out_h_ = s.base_pos.z();
+    if (s.modes.held_last) ++out_held_;
+    if (!out_latched_ && s.modes.damping) {
+      out_latched_ = true;
+      out_latch_ts_ = s.ts;
+    }
+    if (!out_latched_) return;
+    if (!s.modes.damping) ++out_undamped_;
+    out_tau_ff_ = std::max(out_tau_ff_, s.cmd_tau_ff_max);
+    out_kp_ = std::max(out_kp_, s.cmd_kp_max);
+    out_tau_ = std::max(out_tau_, s.tau_abs_max);
+  }
 
   void addEstimate(const TickSample<L>& s) {
     const quadctl::Vec3 e = s.est_pos - s.base_pos;

@@ -60,6 +60,14 @@ class PipelineController : public ControllerBase<ModelT> {
   std::vector<std::string> gaitNames() const override { return quadctlGaitNames(); }
 
   void reset(const ControllerInput<ModelT>&) override { io_.reset(); }
+  bool lyingJoints(JV& q) const override {
+    for (int l = 0; l < L; ++l) q.template segment<ModelT::kJointsPerLeg>(ModelT::kJointsPerLeg * l) = pipe_.config().startup.q_lie;
+    return true;
+  }
+  bool setStateDelivery(bool on) override {
+    io_.setDelivering(on);
+    return true;
+  }
 
   const ControllerOutput<ModelT>& tick(const ControllerInput<ModelT>& in, const MotionCommand& cmd) override {
     if (in.measurement) {
@@ -94,6 +102,15 @@ class PipelineController : public ControllerBase<ModelT> {
     if (!pd.controller_ran) o.qp_failed = false;
     for (int i = 0; i < quadctl::control::kPipelineStageCount && i < kMaxStages; ++i) o.stage_time[i] = 1e-6 * pd.stage_us[i];
     o.total_time = 1e-6 * pd.stage_us[static_cast<int>(quadctl::control::PipelineStage::Total)];
+    using quadctl::control::GuardFault;
+    using quadctl::control::PipelineMode;
+    o.modes.has_modes = true;
+    o.modes.following = pd.mode == PipelineMode::Active;
+    o.modes.damping = pd.mode == PipelineMode::Damping;
+    o.modes.stale_latched = pd.latched == GuardFault::StateStale;
+    o.modes.held_last = pd.held_last;
+    o.modes.mode = pd.mode_text;
+    o.modes.latched = quadctl::control::toString(pd.latched);
     const auto& est = pipe_.stateEstimator();
     o.has_state_estimate = true;
     o.est_base_pos = est.q().template head<3>();

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <ctime>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,9 @@ struct RunResult {
   std::vector<std::string> failures;  ///< which targets were missed
   std::map<std::string, double> m;    ///< numeric metrics (also in metrics.json)
   std::vector<std::string> gaits_seen;
+  std::string final_mode;     ///< the controller's mode at the end (ModeStatus; empty: none)
+  std::string latched_fault;  ///< its latched fault at the end
+  std::string collapse;       ///< outage: how the damped robot came down (not a failure)
   double sim_time = 0, wall_time = 0, rtf = 0;
 };
 
@@ -88,10 +92,16 @@ void writeMetricsJson(const std::string& path, const Scenario& sc, const Control
   j.str("fall_reason", res.fall_reason);
   j.strList("failures", res.failures);
   j.strList("gaits_seen", res.gaits_seen);
+  if (!res.final_mode.empty()) {
+    j.str("final_mode", res.final_mode);
+    j.str("latched_fault", res.latched_fault);
+  }
+  if (sc.outage_start >= 0) j.str("collapse_after_damping", res.collapse);
   for (const auto& kv : res.m) {
     const std::string& k = kv.first;
     if (k == "ticks" || k == "qp_failures" || k == "pushes" || k == "pushes_evaluated" || k == "safe_mode_ticks" ||
-        k == "non_finite_commands")
+        k == "non_finite_commands" || k == "outage_held_ticks" || k == "outage_ticks_not_damping_after_latch" ||
+        k == "outage_final_damping" || k == "outage_stale_latched")
       j.integer(k, static_cast<long>(kv.second));
     else
       j.num(k, kv.second);
@@ -166,9 +176,20 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   Sensor<ModelT> sensor(opt.noise, SensorNoise(), opt.seed);
   quadctl::Data<ModelT> data(model);
 
-  // Initial state: nominal standing posture, feet just touching.
+  // Initial state: nominal standing posture, feet just touching; or lying on
+  // the folded legs (Scenario::start_lying).
   Cfg q0 = quadctl::neutralConfiguration(model);
   q0.template tail<nj>() = ctrl.nominalJoints();
+  if (sc.start_lying) {
+    typename ModelT::JointVector q_lie;
+    if (!ctrl.lyingJoints(q_lie))
+      throw std::runtime_error("scenario " + sc.name + " starts lying: controller '" + ctrl.name() +
+                               "' has no stand-up (use --controller pipeline)");
+    q0.template tail<nj>() = q_lie;
+  }
+  if (sc.outage_start >= 0 && !ctrl.setStateDelivery(true))
+    throw std::runtime_error("scenario " + sc.name + ": controller '" + ctrl.name() +
+                             "' has no robot interface whose state could stop (use --controller pipeline)");
   q0[2] = sim.standingBaseHeight(q0);
   sim.initialize(q0, Tan::Zero(), JointCommand<nj>());
   {
@@ -197,17 +218,34 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   Mat3 R_own = Mat3::Identity();
   bool own_init = false;
   detail::Unwrap yaw_unwrap, yaw_ref_unwrap;
+  typename ModelT::JointVector tau_prev = sim.measure().tau_applied;  // the first command's step counts
+  bool outage_on = false;
 
   for (long k = 0; k <= n_ticks; ++k) {
     const double t = sim.measure().t;
     const double ts = t - settle;
     const FallStatus fs = sim.checkFall();
     if (fs.fell) {
-      res.fell = true;
-      res.fall_reason = fs.reason + " at t = " + std::to_string(ts) + " s (scenario time)";
-      break;
+      // Lying before the stand-up has handed over, the trunk is low and the
+      // folded legs are near the ground: that posture is not a fall (a tilt
+      // or a non-finite state still is). After a latched damping in the
+      // outage scenario, coming down is the stated safe outcome: recorded.
+      const bool posture = fs.reason.rfind("trunk height", 0) == 0 || fs.reason.find("touches the ground") != std::string::npos;
+      if (sc.start_lying && ts < 0 && !metrics.standupDone() && posture) {
+      } else if (metrics.outageLatched() && fs.reason != "non-finite state") {
+        if (res.collapse.empty()) res.collapse = fs.reason + " at t = " + std::to_string(ts) + " s (scenario time)";
+      } else {
+        res.fell = true;
+        res.fall_reason = fs.reason + " at t = " + std::to_string(ts) + " s (scenario time)";
+        break;
+      }
     }
     if (k == n_ticks) break;
+    if (sc.outage_start >= 0) {  // the state stops arriving (Scenario::outage_start)
+      const bool off = ts >= sc.outage_start - 1e-9 && ts < sc.outage_start + sc.outage_duration - 1e-9;
+      if (off != outage_on) ctrl.setStateDelivery(!off);
+      outage_on = off;
+    }
     const ControllerInput<ModelT>& in = sensor.read(sim.measure());
     const MotionCommand vc = sc.command(ts);
 
@@ -276,6 +314,13 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
       s.saturated = s.saturated || r > 1.0;
     }
     s.foot_pos = mm.foot_pos;
+    s.nominal_height = ctrl.nominalHeight();
+    s.tau_abs_max = mm.tau_applied.cwiseAbs().maxCoeff();
+    s.tau_step_max = (mm.tau_applied - tau_prev).cwiseAbs().maxCoeff();
+    tau_prev = mm.tau_applied;
+    s.cmd_tau_ff_max = out.cmd.tau_ff.cwiseAbs().maxCoeff();
+    s.cmd_kp_max = out.cmd.kp.maxCoeff();
+    s.modes = out.modes;
     s.command = vc;
     s.gait = out.gait;
     s.qp_failed = out.qp_failed;
@@ -380,6 +425,10 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
   gi.strict_modes = opt.strict_modes;
   res.failures = evaluateGates(sc, gi);
   res.pass = res.failures.empty();
+  if (metrics.lastModes().has_modes) {
+    res.final_mode = metrics.lastModes().mode;
+    res.latched_fault = metrics.lastModes().latched;
+  }
 
   if (!opt.out_dir.empty()) detail::writeMetricsJson(opt.out_dir + "/metrics.json", sc, ctrl, res, opt, sim);
   return res;

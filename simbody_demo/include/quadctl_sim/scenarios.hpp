@@ -83,6 +83,17 @@ struct Scenario {
   // Stiffness probe: constant world-frame trunk torques (scenario time).
   std::vector<TorqueStep> torques;
   double min_stiffness_roll_pitch = 30.0;  ///< N m/rad
+  // Start-up (issue 10): start on the folded legs (the controller's
+  // lyingJoints) instead of standing; the controller stands up within the
+  // settle time and must be following commands by ts = 0.
+  bool start_lying = false;
+  double max_standup_height_error = 0.03;  ///< m, true trunk height vs nominal at the hand-over
+  double max_standup_torque_step = 3.0;    ///< N m, largest tick-to-tick step of an applied joint torque
+  double max_yaw_drift = -1.0;             ///< rad, estimated-yaw drift over the run (< 0: not gated)
+  // Stale state (issue 10): the robot's state stops reaching the controller
+  // over [outage_start, outage_start + outage_duration) (scenario time).
+  double outage_start = -1.0;              ///< s, < 0: no outage
+  double outage_duration = 0.05;           ///< s
 
   MotionCommand command(double ts) const {
     MotionCommand c;
@@ -225,6 +236,36 @@ inline bool kickScenario(const std::string& mode, const std::string& direction, 
   return true;
 }
 
+/// Stand up from lying on the folded legs (the Pipeline's start-up: gain
+/// ramp, posture interpolation, hold, hand-over to the Controller, all in
+/// the settle time), then trot in place for 3 s on the estimated state.
+inline Scenario standupScenario() {
+  Scenario s;
+  s.name = "standup";
+  s.description = "stand up from lying on the folded legs, hand over to the Controller, trot in place 3 s";
+  s.start_lying = true;
+  s.gait = 3;  // trot
+  s.vx.then(0.0, 0.0);
+  s.duration = 3.0;
+  s.max_yaw_drift = 0.05;
+  return s;
+}
+
+/// Trot in place; at 1.5 s the robot's state stops arriving for 50 ms (a
+/// dead transport). The watchdog must latch damping (stale state) and keep
+/// it, with zero feed-forward torque and zero stiffness, for the 0.5 s after.
+inline Scenario outageScenario() {
+  Scenario s;
+  s.name = "outage";
+  s.description = "trot in place; the state stops arriving for 50 ms at 1.5 s: latched damping, 0.5 s after";
+  s.gait = 3;  // trot
+  s.vx.then(0.0, 0.0);
+  s.outage_start = 1.5;
+  s.outage_duration = 0.05;
+  s.duration = s.outage_start + s.outage_duration + 0.5;
+  return s;
+}
+
 inline bool scenarioByName(const std::string& n, Scenario& s) {
   if (n == "twist") s = twistScenario();
   else if (n == "turn") s = turnScenario();
@@ -232,6 +273,8 @@ inline bool scenarioByName(const std::string& n, Scenario& s) {
   else if (n == "push") s = pushScenario();
   else if (n == "stand") s = standScenario();
   else if (n == "stiffness") s = stiffnessScenario();
+  else if (n == "standup") s = standupScenario();
+  else if (n == "outage") s = outageScenario();
   else return false;
   return true;
 }

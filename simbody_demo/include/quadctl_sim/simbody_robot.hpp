@@ -38,6 +38,30 @@ struct SimbodyRobotOptions {
   std::array<double, 3> reduction{1.0, 1.0, 1.0};
 };
 
+/// A rotor geared to the pin `joint`: a pin in the joint's parent body at
+/// the joint's inboard frame X_PF (the same z axis), axis inertia
+/// reflected_inertia / N^2, its speed N times the joint's
+/// (Constraint::SpeedCoupler u_rotor = N u_joint). Its kinetic energy is
+/// then 1/2 reflected_inertia qd^2: an armature on the joint (plant.hpp;
+/// tests/sim/test_sim_harness.cpp checks it on one joint). The rotor's mass
+/// (1 g) and transverse inertia are negligible; they only keep the body
+/// non-degenerate.
+inline SimTK::MobilizedBody::Pin addGearedRotor(SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBody& parent,
+                                                const SimTK::Transform& X_PF, const SimTK::MobilizedBody& joint,
+                                                double reflected_inertia, double N) {
+  using namespace SimTK;
+  const Body::Rigid rotor_body(MassProperties(1e-3, Vec3(0), Inertia(reflected_inertia / (N * N))));
+  MobilizedBody::Pin rotor(parent, X_PF, rotor_body, Transform());
+  Vector coef(3);
+  coef[0] = N;     // u_joint
+  coef[1] = -1.0;  // u_rotor
+  coef[2] = 0.0;
+  std::vector<MobilizedBodyIndex> bodies{joint.getMobilizedBodyIndex(), rotor.getMobilizedBodyIndex()};
+  std::vector<MobilizerUIndex> us{MobilizerUIndex(0), MobilizerUIndex(0)};
+  Constraint::SpeedCoupler(matter, new Function::Linear(coef), bodies, us);
+  return rotor;
+}
+
 template <class ModelT>
 class SimbodyRobot {
  public:
@@ -163,29 +187,18 @@ class SimbodyRobot {
   }
 
  private:
-  // Rotor i: a pin in joint i's parent body at joint i's frame (same axis),
-  // inertia Ia / N^2 about the axis, u_rotor = N u_joint. Created after every
-  // joint so that the joints' q and u keep their indices. The rotor's mass
-  // (1 g) and transverse inertia are negligible; they only keep the body
-  // non-degenerate.
+  // Rotor i: addGearedRotor on joint i (its parent body, its inboard frame).
+  // Created after every joint so that the joints' q and u keep their indices.
   void addRotors(const ModelT& model) {
     using namespace SimTK;
     rotors.reserve(nj);
     for (int i = 0; i < nj; ++i) {
-      const double N = gear_ratio_[i];
-      const Body::Rigid rotor_body(MassProperties(1e-3, Vec3(0), Inertia(rotor_inertia_[i] / (N * N))));
       const int p = ModelT::parent(i);
       MobilizedBody& parent = p < 0 ? static_cast<MobilizedBody&>(base) : static_cast<MobilizedBody&>(joints[p]);
       const Rotation axisToZ(UnitVec3(toVec3(model.joint_axis[i])), ZAxis);
       const auto& P = model.joint_placement[i];
-      rotors.emplace_back(parent, Transform(toRotation(P.R) * axisToZ, toVec3(P.p)), rotor_body, Transform());
-      Vector coef(3);
-      coef[0] = N;      // u_joint
-      coef[1] = -1.0;   // u_rotor
-      coef[2] = 0.0;
-      std::vector<MobilizedBodyIndex> bodies{joints[i].getMobilizedBodyIndex(), rotors.back().getMobilizedBodyIndex()};
-      std::vector<MobilizerUIndex> us{MobilizerUIndex(0), MobilizerUIndex(0)};
-      Constraint::SpeedCoupler(matter, new Function::Linear(coef), bodies, us);
+      rotors.push_back(addGearedRotor(matter, parent, Transform(toRotation(P.R) * axisToZ, toVec3(P.p)), joints[i],
+                                      rotor_inertia_[i], gear_ratio_[i]));
     }
   }
 
