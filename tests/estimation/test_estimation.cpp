@@ -118,3 +118,123 @@ TEST_CASE("leg odometry equals FK relative to the base, and the update allocates
     CHECK((rv[l] - (d.foot_vel[l] - v.head<3>())).norm() < 1e-12);
   }
 }
+
+namespace {
+
+// The textbook filter on the full state [p; v; f_1 .. f_4] with every leg's
+// rows separately (28 rows, dense A, H, K = P H' S^-1, P = (I - K H) P): what
+// update() computes with the velocity rows merged and the axes split.
+struct DenseReference {
+  static constexpr int nx = 18, ny = 28;
+  Eigen::Matrix<double, nx, 1> x;
+  Eigen::Matrix<double, nx, nx> P;
+  Eigen::Matrix<double, ny, 1> innov;
+
+  void reset(const Vec3& p, const Vec3& v, const std::array<Vec3, 4>& rel) {
+    x.setZero();
+    x.head<3>() = p;
+    x.segment<3>(3) = v;
+    for (int l = 0; l < 4; ++l) x.segment<3>(6 + 3 * l) = p + rel[l];
+    P = Eigen::Matrix<double, nx, nx>::Identity() * 1e-4;
+  }
+  void update(const Estimator::Measurement& m, double dt, const Estimator::Settings& s) {
+    Eigen::Matrix<double, nx, nx> A = Eigen::Matrix<double, nx, nx>::Identity(), Q = Eigen::Matrix<double, nx, nx>::Zero();
+    A.block<3, 3>(0, 3) = dt * Mat3::Identity();
+    const double qa = s.accel_noise * s.accel_noise;
+    Q.block<3, 3>(0, 0) = 0.25 * std::pow(dt, 4) * qa * Mat3::Identity();
+    Q.block<3, 3>(0, 3) = Q.block<3, 3>(3, 0) = 0.5 * std::pow(dt, 3) * qa * Mat3::Identity();
+    Q.block<3, 3>(3, 3) = dt * dt * qa * Mat3::Identity();
+    Eigen::Matrix<double, ny, nx> H = Eigen::Matrix<double, ny, nx>::Zero();
+    Eigen::Matrix<double, ny, 1> y, r;
+    const double sw = s.swing_noise * s.swing_noise;
+    for (int l = 0; l < 4; ++l) {
+      const double fs = m.contact[l] ? s.foot_noise_stance : s.foot_noise_swing;
+      Q.block<3, 3>(6 + 3 * l, 6 + 3 * l) = dt * fs * fs * Mat3::Identity();
+      H.block<3, 3>(3 * l, 0) = -Mat3::Identity();
+      H.block<3, 3>(3 * l, 6 + 3 * l) = Mat3::Identity();
+      H.block<3, 3>(12 + 3 * l, 3) = Mat3::Identity();
+      H(24 + l, 6 + 3 * l + 2) = 1.0;
+      y.segment<3>(3 * l) = m.foot_rel_pos[l];
+      y.segment<3>(12 + 3 * l) = -m.foot_rel_vel[l];
+      y[24 + l] = s.ground_height;
+      r.segment<3>(3 * l).setConstant(m.contact[l] ? s.kin_pos_noise * s.kin_pos_noise : sw);
+      r.segment<3>(12 + 3 * l).setConstant(m.contact[l] ? s.kin_vel_noise * s.kin_vel_noise : sw);
+      r[24 + l] = m.contact[l] ? s.height_noise * s.height_noise : sw;
+    }
+    x = (A * x).eval();
+    x.head<3>() += 0.5 * dt * dt * m.accel;
+    x.segment<3>(3) += dt * m.accel;
+    P = (A * P * A.transpose() + Q).eval();
+    innov = y - H * x;
+    Eigen::Matrix<double, ny, ny> S = H * P * H.transpose();
+    S.diagonal() += r;
+    const Eigen::Matrix<double, nx, ny> K = S.llt().solve(H * P).transpose();
+    x += K * innov;
+    P = ((Eigen::Matrix<double, nx, nx>::Identity() - K * H) * P).eval();
+    P = 0.5 * (P + P.transpose()).eval();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filter over random steps") {
+  std::mt19937 rng(10);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::array<Vec3, 4> hips = {Vec3(0.18, 0.13, -0.3), Vec3(0.18, -0.13, -0.3), Vec3(-0.18, 0.13, -0.3),
+                                    Vec3(-0.18, -0.13, -0.3)};
+  // State differences in m (m/s); covariance differences relative to
+  // sqrt(P_ii P_jj), the p, v block and all of P (swing feet: variances ~1e4
+  // against 1e-5 in stance, the least well-conditioned entries).
+  double d_pv = 0.0, d_feet = 0.0, d_Ppv = 0.0, d_P = 0.0, d_innov = 0.0, cross = 0.0;
+  for (int run = 0; run < 2; ++run) {
+    static Estimator est;
+    static DenseReference ref;
+    if (run == 1) {  // other noise levels, a raised ground
+      est.settings.accel_noise = 2.0;
+      est.settings.kin_pos_noise = 0.02;
+      est.settings.kin_vel_noise = 0.2;
+      est.settings.height_noise = 0.001;
+      est.settings.ground_height = 0.02;
+    }
+    est.reset(Vec3(0, 0, 0.3), Vec3(0.1, 0, 0), hips);
+    ref.reset(Vec3(0, 0, 0.3), Vec3(0.1, 0, 0), hips);
+    Estimator::Measurement m;
+    m.contact = {true, true, true, true};
+    for (int k = 0; k < 1500; ++k) {
+      // Contact patterns persist for a while (0 to 4 feet), as in a gait.
+      if (u(rng) < 0.05)
+        for (auto& c : m.contact) c = u(rng) < 0.5;
+      const double dt = 0.001 + 0.003 * u(rng);
+      m.accel = Vec3(n(rng), n(rng), n(rng));
+      for (int l = 0; l < 4; ++l) {
+        m.foot_rel_pos[l] = hips[l] + 0.01 * Vec3(n(rng), n(rng), n(rng));
+        m.foot_rel_vel[l] = 0.3 * Vec3(n(rng), n(rng), n(rng));
+      }
+      REQUIRE(est.update(m, dt));
+      ref.update(m, dt, est.settings);
+      d_pv = std::max({d_pv, (est.position() - ref.x.head<3>()).cwiseAbs().maxCoeff(),
+                       (est.velocity() - ref.x.segment<3>(3)).cwiseAbs().maxCoeff()});
+      for (int l = 0; l < 4; ++l)
+        d_feet = std::max(d_feet, (est.foot(l) - ref.x.segment<3>(6 + 3 * l)).cwiseAbs().maxCoeff());
+      for (int i = 0; i < 18; ++i)
+        for (int j = 0; j < 18; ++j) {
+          const double d = std::abs(est.covariance()(i, j) - ref.P(i, j)) / std::sqrt(ref.P(i, i) * ref.P(j, j));
+          d_P = std::max(d_P, d);
+          if (i < 6 && j < 6) d_Ppv = std::max(d_Ppv, d);
+          if (i % 3 != j % 3) cross = std::max(cross, std::abs(est.covariance()(i, j)));  // other axis
+        }
+      d_innov = std::max(d_innov, (est.innovation() - ref.innov).cwiseAbs().maxCoeff());
+    }
+  }
+  MESSAGE("vs the dense filter: p, v " << d_pv << ", feet " << d_feet << ", P_pv " << d_Ppv << ", P " << d_P
+          << ", innovation " << d_innov << ", cross-axis covariance " << cross);
+  // Round-off only: the previous (28-row) implementation differs from the
+  // dense filter by as much (p, v ~1e-9, P of swing feet ~1e-5).
+  CHECK(d_pv < 1e-8);
+  CHECK(d_feet < 1e-8);
+  CHECK(d_Ppv < 1e-6);
+  CHECK(d_P < 1e-4);
+  CHECK(d_innov < 1e-7);
+  CHECK(cross == 0.0);
+}

@@ -16,8 +16,19 @@
 // A swinging leg is given huge process and measurement noise, so its foot
 // state follows the kinematics and carries no weight on p and v; when it
 // lands its foot state is already where the kinematics put it.
+//
+// Computation. The legs' velocity rows all read v, so with independent
+// noise they are one 3-D measurement, their information-weighted mean
+// (exact). A, Q, H and R act on each world axis alike and P starts
+// diagonal, so P never couples axes: the filter is three filters on
+// [p_a, v_a, f_1a .. f_La] (2 + L states), x and y with the same
+// covariance (the same model, noise and contacts; one update serves both,
+// L + 1 rows) and z with the heights (2L + 1 rows) -- instead of one
+// (6 + 3L)-state filter with 7L rows. Same results to round-off
+// (tests/estimation/test_estimation.cpp compares with the dense textbook
+// filter).
 #include <array>
-#include <Eigen/Cholesky>
+#include <cmath>
 #include "quadctl/dynamics/kinematics.hpp"
 
 namespace quadctl {
@@ -28,7 +39,7 @@ template <int Legs>
 class KinematicInertialEstimator {
  public:
   static constexpr int nx = 6 + 3 * Legs;  ///< state dimension: base position, base velocity, one foot point per leg
-  static constexpr int ny = 7 * Legs;  ///< measurements: relative foot position 3, foot velocity 3, height 1 per leg
+  static constexpr int ny = 7 * Legs;  ///< measurements (innovation()): relative foot position 3, foot velocity 3, height 1 per leg
   using StateVector = Eigen::Matrix<double, nx, 1>;  ///< x = [p (m); v (m/s); foot points (m)], world
   using StateMatrix = Eigen::Matrix<double, nx, nx>;  ///< covariance of x, units of x squared
 
@@ -64,6 +75,7 @@ class KinematicInertialEstimator {
     x_.template segment<3>(3) = v;
     for (int l = 0; l < Legs; ++l) x_.template segment<3>(6 + 3 * l) = p + foot_rel_pos[l];
     P_ = StateMatrix::Identity() * 1e-4;
+    Ph_ = Pz_ = AxisMatrix::Identity() * 1e-4;
     ok_ = true;
   }
 
@@ -74,72 +86,74 @@ class KinematicInertialEstimator {
     for (int l = 0; l < Legs; ++l)
       if (!m.foot_rel_pos[l].allFinite() || !m.foot_rel_vel[l].allFinite()) return ok_ = false;
     const StateVector x_prev = x_;
-    const StateMatrix P_prev = P_;
+    const AxisMatrix Ph_prev = Ph_, Pz_prev = Pz_;
 
-    // Predict.  A has identity blocks and dt on p <- v.
+    // Predict x.  A has identity blocks and dt on p <- v.
     x_.template head<3>() += dt * x_.template segment<3>(3) + 0.5 * dt * dt * m.accel;
     x_.template segment<3>(3) += dt * m.accel;
-    // P <- A P A' + Q without forming A: only the p rows/cols mix with v.
-    P_.template topRows<3>() += dt * P_.template middleRows<3>(3);
-    P_.template leftCols<3>() += dt * P_.template middleCols<3>(3);
-    const double qa = settings.accel_noise * settings.accel_noise;
-    P_.template block<3, 3>(0, 0).diagonal().array() += 0.25 * dt * dt * dt * dt * qa;
-    P_.template block<3, 3>(3, 3).diagonal().array() += dt * dt * qa;
-    P_.template block<3, 3>(0, 3).diagonal().array() += 0.5 * dt * dt * dt * qa;
-    P_.template block<3, 3>(3, 0).diagonal().array() += 0.5 * dt * dt * dt * qa;
-    for (int l = 0; l < Legs; ++l) {
-      const double s = m.contact[l] ? settings.foot_noise_stance : settings.foot_noise_swing;
-      P_.template block<3, 3>(6 + 3 * l, 6 + 3 * l).diagonal().array() += dt * s * s;
-    }
-
-    // Measurement model y = H x, H made of identity blocks (file comment):
-    // rows 3l..3l+2 = f_l - p, 3L+3l.. = v, 6L+l = f_l.z.  H x, H P and
-    // H P H' are gathered from blocks instead of dense products with H.
-    Eigen::Matrix<double, ny, 1> r, e;
+    // Per-leg residuals y - H x at the predicted state (innovation()).
     const double sw = settings.swing_noise * settings.swing_noise;
     for (int l = 0; l < Legs; ++l) {
       const auto f = x_.template segment<3>(6 + 3 * l);
-      e.template segment<3>(3 * l) = m.foot_rel_pos[l] - (f - x_.template head<3>());
-      e.template segment<3>(3 * Legs + 3 * l) = -m.foot_rel_vel[l] - x_.template segment<3>(3);
-      e[6 * Legs + l] = settings.ground_height - f.z();
-      r.template segment<3>(3 * l).setConstant(m.contact[l] ? std::pow(settings.kin_pos_noise, 2) : sw);
-      r.template segment<3>(3 * Legs + 3 * l).setConstant(m.contact[l] ? std::pow(settings.kin_vel_noise, 2) : sw);
-      r[6 * Legs + l] = m.contact[l] ? std::pow(settings.height_noise, 2) : sw;
+      innov_.template segment<3>(3 * l) = m.foot_rel_pos[l] - (f - x_.template head<3>());
+      innov_.template segment<3>(3 * Legs + 3 * l) = -m.foot_rel_vel[l] - x_.template segment<3>(3);
+      innov_[6 * Legs + l] = settings.ground_height - f.z();
     }
-    // HPt_ = H P (= (P H')', P symmetric), then S = H P H' from its columns.
+    // The legs' velocity rows all read v (H = [0 I 0 ..]): with independent
+    // noise they are exactly one measurement, their information-weighted
+    // mean: 1/r_v = sum 1/r_l, e_v = r_v sum e_l / r_l.
+    const double rp_st = settings.kin_pos_noise * settings.kin_pos_noise;
+    const double rv_st = settings.kin_vel_noise * settings.kin_vel_noise;
+    const double rh_st = settings.height_noise * settings.height_noise;
+    double wv = 0.0;
+    Vec3 ev = Vec3::Zero();
     for (int l = 0; l < Legs; ++l) {
-      HPt_.template middleRows<3>(3 * l) = P_.template middleRows<3>(6 + 3 * l) - P_.template topRows<3>();
-      HPt_.template middleRows<3>(3 * Legs + 3 * l) = P_.template middleRows<3>(3);
-      HPt_.row(6 * Legs + l) = P_.row(6 + 3 * l + 2);
+      const double w = 1.0 / (m.contact[l] ? rv_st : sw);
+      wv += w;
+      ev += w * innov_.template segment<3>(3 * Legs + 3 * l);
     }
+    ev /= wv;
+
+    // Axis-by-axis correction (file comment): horizontal (shared by x and
+    // y) and vertical, each on [p_a, v_a, f_1a .. f_La].
+    predictAxis(Ph_, m, dt);
+    predictAxis(Pz_, m, dt);
+    Eigen::Matrix<double, mh, 1> rh;
+    Eigen::Matrix<double, mz, 1> rz;
     for (int l = 0; l < Legs; ++l) {
-      S_.template middleCols<3>(3 * l) = HPt_.template middleCols<3>(6 + 3 * l) - HPt_.template leftCols<3>();
-      S_.template middleCols<3>(3 * Legs + 3 * l) = HPt_.template middleCols<3>(3);
-      S_.col(6 * Legs + l) = HPt_.col(6 + 3 * l + 2);
+      rh[l] = rz[l] = m.contact[l] ? rp_st : sw;
+      rz[Legs + 1 + l] = m.contact[l] ? rh_st : sw;
     }
-    S_.diagonal() += r;
-    llt_.compute(S_);
-    if (llt_.info() != Eigen::Success) {
+    rh[Legs] = rz[Legs] = 1.0 / wv;
+    Eigen::Matrix<double, mh, 2> eh;
+    Eigen::Matrix<double, mz, 1> ez;
+    for (int l = 0; l < Legs; ++l) {
+      eh(l, 0) = innov_[3 * l];
+      eh(l, 1) = innov_[3 * l + 1];
+      ez[l] = innov_[3 * l + 2];
+      ez[Legs + 1 + l] = innov_[6 * Legs + l];
+    }
+    eh(Legs, 0) = ev.x();
+    eh(Legs, 1) = ev.y();
+    ez[Legs] = ev.z();
+    Eigen::Matrix<double, na, 2> dh;
+    Eigen::Matrix<double, na, 1> dz;
+    const bool ok = correctAxis<mh, 2>(Ph_, rh, eh, dh) && correctAxis<mz, 1>(Pz_, rz, ez, dz);
+    if (ok) {
+      for (int a = 0; a < 3; ++a) {
+        const double d0 = a < 2 ? dh(0, a) : dz[0], d1 = a < 2 ? dh(1, a) : dz[1];
+        x_[a] += d0;
+        x_[3 + a] += d1;
+        for (int l = 0; l < Legs; ++l) x_[6 + 3 * l + a] += a < 2 ? dh(2 + l, a) : dz[2 + l];
+      }
+    }
+    if (!ok || !x_.allFinite() || !Ph_.allFinite() || !Pz_.allFinite()) {
       x_ = x_prev;
-      P_ = P_prev;
+      Ph_ = Ph_prev;
+      Pz_ = Pz_prev;
       return ok_ = false;
     }
-    // With S = L L' and W = L^-1 H P: x += W' L^-1 innov, P -= W' W (one
-    // triangular solve instead of forming S^-1 H P; W' W is symmetric).
-    llt_.matrixL().solveInPlace(HPt_);
-    innov_ = e;
-    z_ = e;
-    llt_.matrixL().solveInPlace(z_);
-    // As axpys over the rows of W: the gemv W' z trips GCC 12's
-    // -Wmaybe-uninitialized in Eigen's AVX-512 reduction (-march=native).
-    for (int i = 0; i < ny; ++i) x_ += z_[i] * HPt_.row(i).transpose();
-    P_.noalias() -= HPt_.transpose() * HPt_;
-    P_ = 0.5 * (P_ + P_.transpose()).eval();
-    if (!x_.allFinite() || !P_.allFinite()) {
-      x_ = x_prev;
-      P_ = P_prev;
-      return ok_ = false;
-    }
+    scatterCovariance();
     return ok_ = true;
   }
 
@@ -153,18 +167,96 @@ class KinematicInertialEstimator {
   Vec3 velocity() const { return x_.template segment<3>(3); }  ///< m/s, base linear velocity (of the base origin), world
   Vec3 foot(int l) const { return x_.template segment<3>(6 + 3 * l); }  ///< m, estimated foot point of leg l, world
   const StateMatrix& covariance() const { return P_; }  ///< P of the last step (units of x squared)
-  /// y - H x of the last correction: [foot positions; -foot velocities; heights].
+  /// y - H x of the last correction per leg, before the velocities are merged:
+  /// [foot positions (3 per leg); -foot velocities - v (3 per leg); heights (1 per leg)].
   const Eigen::Matrix<double, ny, 1>& innovation() const { return innov_; }
   bool ok() const { return ok_; }  ///< false: the last update() was rejected (non-finite input or a failed factorisation), state kept
 
  private:
+  static constexpr int na = 2 + Legs;     // one axis: [p_a, v_a, f_1a .. f_La]
+  static constexpr int mh = Legs + 1;     // x or y: foot positions, merged velocity
+  static constexpr int mz = 2 * Legs + 1;  // z: foot positions, merged velocity, heights
+  using AxisMatrix = Eigen::Matrix<double, na, na>;
+
+  // P_a <- A P_a A' + Q_a (A: p <- p + dt v, the rest identity).
+  void predictAxis(AxisMatrix& P, const Measurement& m, double dt) const {
+    P.row(0) += dt * P.row(1);
+    P.col(0) += dt * P.col(1);
+    const double qa = settings.accel_noise * settings.accel_noise;
+    P(0, 0) += 0.25 * dt * dt * dt * dt * qa;
+    P(1, 1) += dt * dt * qa;
+    P(0, 1) += 0.5 * dt * dt * dt * qa;
+    P(1, 0) += 0.5 * dt * dt * dt * qa;
+    for (int l = 0; l < Legs; ++l) {
+      const double s = m.contact[l] ? settings.foot_noise_stance : settings.foot_noise_swing;
+      P(2 + l, 2 + l) += dt * s * s;
+    }
+  }
+
+  // One axis' correction with M rows (foot positions f_la - p_a, the merged
+  // v_a, for z the heights f_lz) and K innovation columns sharing P (x and
+  // y). H is identity blocks: H P and H P H' are gathered from rows and
+  // columns. With S = L L' and W = L^-1 H P: dx = W' L^-1 e, P -= W' W (a
+  // triangular solve instead of S^-1 H P; W' W is symmetric). The sizes are
+  // small (M <= 2L + 1): Cholesky and forward substitution are written out
+  // in one pass (Eigen's LLT and solveInPlace take their dynamic-size
+  // kernels here: 3x the instructions).
+  template <int M, int K>
+  static bool correctAxis(AxisMatrix& P, const Eigen::Matrix<double, M, 1>& r, const Eigen::Matrix<double, M, K>& e,
+                          Eigen::Matrix<double, na, K>& dx) {
+    Eigen::Matrix<double, M, na + K, Eigen::RowMajor> B;  // [H P, e], then L^-1 [H P, e] = [W, z]
+    Eigen::Matrix<double, M, M> S;                          // H P H' + R, then L in its lower triangle
+    for (int l = 0; l < Legs; ++l) B.row(l).template head<na>() = P.row(2 + l) - P.row(0);
+    B.row(Legs).template head<na>() = P.row(1);
+    if constexpr (M > Legs + 1)
+      for (int l = 0; l < Legs; ++l) B.row(Legs + 1 + l).template head<na>() = P.row(2 + l);
+    B.template rightCols<K>() = e;
+    for (int l = 0; l < Legs; ++l) S.col(l) = B.col(2 + l) - B.col(0);
+    S.col(Legs) = B.col(1);
+    if constexpr (M > Legs + 1)
+      for (int l = 0; l < Legs; ++l) S.col(Legs + 1 + l) = B.col(2 + l);
+    S.diagonal() += r;
+    for (int j = 0; j < M; ++j) {
+      double d = S(j, j);
+      for (int k = 0; k < j; ++k) d -= S(j, k) * S(j, k);
+      if (!(d > 0.0)) return false;  // not positive definite (or NaN): reject the step
+      const double ljj = std::sqrt(d);
+      S(j, j) = ljj;
+      for (int i = j + 1; i < M; ++i) {
+        double sij = S(i, j);
+        for (int k = 0; k < j; ++k) sij -= S(i, k) * S(j, k);
+        S(i, j) = sij / ljj;
+      }
+      // Row j of L^-1 B needs L(j, 0..j) and the rows above, all final now.
+      for (int k = 0; k < j; ++k) B.row(j) -= S(j, k) * B.row(k);
+      B.row(j) /= ljj;
+    }
+    dx.setZero();
+    for (int i = 0; i < M; ++i) {
+      const auto w = B.row(i).template head<na>();
+      dx += w.transpose() * B.row(i).template tail<K>();
+      P.noalias() -= w.transpose() * w;
+    }
+    P = 0.5 * (P + P.transpose()).eval();
+    return true;
+  }
+
+  // P_ from the axis blocks; the cross-axis entries stay zero (reset()).
+  void scatterCovariance() {
+    for (int a = 0; a < 3; ++a) {
+      const AxisMatrix& Pa = a < 2 ? Ph_ : Pz_;
+      for (int j = 0; j < na; ++j)
+        for (int i = 0; i < na; ++i) P_(axisIndex(a, i), axisIndex(a, j)) = Pa(i, j);
+    }
+  }
+  // Index in x of entry i of axis a's state [p_a, v_a, f_1a .. f_La].
+  static constexpr int axisIndex(int a, int i) { return i < 2 ? 3 * i + a : 6 + 3 * (i - 2) + a; }
+
   StateVector x_;
-  StateMatrix P_;
-  Eigen::Matrix<double, ny, nx> HPt_;  // H P, then L^-1 H P
-  Eigen::Matrix<double, ny, 1> z_;     // L^-1 innovation
-  Eigen::Matrix<double, ny, ny> S_;
+  StateMatrix P_;   // the full covariance, assembled from Ph_ and Pz_
+  AxisMatrix Ph_;   // covariance of the x axis' states, equal to the y axis'
+  AxisMatrix Pz_;   // covariance of the z axis' states
   Eigen::Matrix<double, ny, 1> innov_ = Eigen::Matrix<double, ny, 1>::Zero();
-  Eigen::LLT<Eigen::Matrix<double, ny, ny>> llt_;
   bool ok_ = true;
 };
 
