@@ -325,11 +325,12 @@ TEST_CASE("standup and outage gates: each target fails when its metric misses it
   in.m = &su;
   const Scenario s_up = standupScenario();
   CHECK(evaluateGates(s_up, in).empty());
-  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{
+  for (const auto& kb : std::vector<std::pair<std::string, double>>{
            {"standup_handover_time_s", NAN}, {"standup_height_error_m", 0.05}, {"standup_max_torque_step_Nm", 3.5},
            {"est_yaw_drift_rad", -0.06}, {"safe_mode_ticks", 1}}) {
+    const std::string key = kb.first;  // (clang 14: a structured binding cannot be captured)
     auto m = su;
-    m[key] = bad;
+    m[key] = kb.second;
     in.m = &m;
     CHECK_MESSAGE(evaluateGates(s_up, in).size() == 1u, key);
   }
@@ -341,13 +342,14 @@ TEST_CASE("standup and outage gates: each target fails when its metric misses it
   const Scenario s_out = outageScenario();
   in.m = &out;
   CHECK(evaluateGates(s_out, in).empty());
-  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{
+  for (const auto& kb : std::vector<std::pair<std::string, double>>{
            {"outage_held_ticks", 0}, {"outage_stale_latched", 0}, {"outage_final_damping", 0},
            {"outage_latch_delay_s", NAN}, {"outage_ticks_not_damping_after_latch", 3},
            {"outage_max_tau_ff_after_latch_Nm", 0.5}, {"outage_max_kp_after_latch", 20}, {"outage_damped_time_s", 0.2},
            {"non_finite_commands", 1}}) {
+    const std::string key = kb.first;
     auto m = out;
-    m[key] = bad;
+    m[key] = kb.second;
     in.m = &m;
     CHECK_MESSAGE(evaluateGates(s_out, in).size() == 1u, key);
   }
