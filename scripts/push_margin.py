@@ -7,8 +7,9 @@ per mode and direction, each run a separate process.
       [--modes stand,trot,walk] [--dirs left,right,front,back] \
       [--lo 4] [--hi 40] [--step 2] [-j 2] [--out build/push_margin] [-- extra quadctl_sim args]
 
-"Survives" means the run's gates pass (no fall, no QP failure, no safe-mode
-tick, no non-finite command). Survival is not monotonic in the impulse (in
+"Survives" means no fall, no QP failure, no safe-mode tick and no
+non-finite command (the estimator's RMS gates of the scenarios are not
+applied: they measure the estimate, not survival). Survival is not monotonic in the impulse (in
 trot, where in the gait cycle the kick lands matters: a 20 N s side kick
 can fell the A1 while 30 N s does not), so this is a scan upwards from
 LO in steps of STEP, not a bisection: the first impulse that fails is the
@@ -29,7 +30,11 @@ def survives(sim, out, mode, direction, impulse, extra):
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         with open(os.path.join(d, "metrics.json")) as f:
-            return bool(json.load(f)["pass"])
+            m = json.load(f)
+        # Survival, not the estimator's accuracy under the kick (the
+        # scenario gates also hold the Pipeline's estimate to RMS limits).
+        return (not m["fell"] and m["safe_mode_ticks"] == 0 and m["qp_failures"] == 0
+                and m["non_finite_commands"] == 0)
     except (OSError, ValueError, KeyError):
         raise RuntimeError(f"no metrics from: {' '.join(cmd)}")
 

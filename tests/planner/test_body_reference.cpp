@@ -1,4 +1,5 @@
 // Body motion reference, eqs. 6-9.
+#include <cmath>
 #include <doctest/doctest.h>
 
 #include <limits>
@@ -147,16 +148,25 @@ TEST_CASE("body reference: re-anchoring to the measured state beyond the bounds"
   BodyReferenceParams p;
   BodyReference ref(p);
   ref.reset(Vec3::Zero(), Mat3::Identity());
+  const double r = p.reanchor_position;
   // Within bounds: the reference stays put.
-  ref.update(kDt, Vec3::Zero(), Vec3::Zero(), Vec3(0.2, 0.0, 0.25), rotZ(0.5));
+  ref.update(kDt, Vec3::Zero(), Vec3::Zero(), Vec3(0.9 * r, 0.0, 0.25), rotZ(0.5));
   CHECK_FALSE(ref.flags().reanchored);
   CHECK(ref.state().pos.x() == doctest::Approx(0.0));
-  // Beyond the position bound: horizontal position snaps to the measurement, height stays nominal.
-  ref.update(kDt, Vec3::Zero(), Vec3::Zero(), Vec3(0.4, -0.1, 0.2), Mat3::Identity());
+  // Beyond the position bound: dragged along the line to the measurement
+  // until it is exactly r behind; height stays nominal.
+  const Vec3 m(0.4, -0.3, 0.2);  // 0.5 m away, direction (0.8, -0.6)
+  ref.update(kDt, Vec3::Zero(), Vec3::Zero(), m, Mat3::Identity());
   CHECK(ref.flags().reanchored);
-  CHECK(ref.state().pos.x() == doctest::Approx(0.4));
-  CHECK(ref.state().pos.y() == doctest::Approx(-0.1));
+  CHECK(ref.state().pos.x() == doctest::Approx(0.4 - 0.8 * r));
+  CHECK(ref.state().pos.y() == doctest::Approx(-0.3 + 0.6 * r));
+  CHECK(std::hypot(m.x() - ref.state().pos.x(), m.y() - ref.state().pos.y()) == doctest::Approx(r));
   CHECK(ref.state().pos.z() == doctest::Approx(ref.height()));
+  // Back within r: no further move.
+  const Vec3 before = ref.state().pos;
+  ref.update(kDt, Vec3::Zero(), Vec3::Zero(), Vec3(m.x() - 0.01, m.y(), m.z()), Mat3::Identity());
+  CHECK_FALSE(ref.flags().reanchored);
+  CHECK(ref.state().pos.x() == doctest::Approx(before.x()));
   // Beyond the orientation bound: heading snaps to the measured yaw.
   ref.update(kDt, Vec3::Zero(), Vec3::Zero(), ref.state().pos, rotZ(1.0));
   CHECK(ref.flags().reanchored);

@@ -477,6 +477,13 @@ ConfigIssue validateConfig(const ControllerConfig<ModelT>& c) {
   if (P.dt != c.dt) return fail("planner.dt", "equal to dt (derived)", P.dt);
   if (!pos(P.swing_height)) return fail("planner.swing_height", "finite and > 0", P.swing_height);
   if (!nonneg(P.turn_radius)) return fail("planner.turn_radius", "finite and >= 0", P.turn_radius);
+  if (!std::isfinite(P.recovery.speed)) return fail("planner.recovery.speed", "finite", P.recovery.speed);
+  if (!nonneg(P.recovery.calm_speed)) return fail("planner.recovery.calm_speed", "finite and >= 0", P.recovery.calm_speed);
+  if (!nonneg(P.recovery.hold)) return fail("planner.recovery.hold", "finite and >= 0", P.recovery.hold);
+  if (!planner::isGaitType(P.recovery.gait))
+    return fail("planner.recovery.gait", "a GaitType", static_cast<int>(P.recovery.gait));
+  if (!(std::isfinite(P.body.reanchor_position) && P.body.reanchor_position > 0.0))
+    return fail("planner.body.reanchor_position", "finite and > 0", P.body.reanchor_position);
   if (!pos(P.body.nominal_height)) return fail("planner.body.nominal_height", "finite and > 0", P.body.nominal_height);
   if (!std::isfinite(P.body.ground_height)) return fail("planner.body.ground_height", "finite", P.body.ground_height);
   if (P.body.ground_height != P.foothold.ground_height)

@@ -15,10 +15,13 @@
 // (v_cmd.z is ignored). Roll and pitch of the reference are kept within
 // max_tilt. R is re-orthonormalised each tick by one Newton-Schulz step
 // R <- R (3 I - R^T R) / 2 (two 3x3 products; exact-rotation fixed point).
-// When the measured state is further than reanchor_position (horizontal) or
-// reanchor_orientation (|Log(R_des^T R)|) from the reference, the reference
-// is re-anchored: horizontal position to the measured one, heading to the
-// measured yaw (the commanded roll/pitch are kept).
+// The reference is re-anchored to the measured state: the horizontal
+// position is kept within reanchor_position of the measured CoM (a pushed
+// robot drags it along instead of being pulled back the whole way: issue 9,
+// a 20 N s kick displaces the A1 by 0.3 m and pulling that back with the
+// position PD made the stance feet slip), and beyond reanchor_orientation
+// (|Log(R_des^T R)|) the heading jumps to the measured yaw (the commanded
+// roll/pitch are kept).
 #include <algorithm>
 #include <cmath>
 
@@ -35,7 +38,12 @@ struct BodyReferenceParams {
   Vec3 max_lin_acc = Vec3(1.5, 1.5, 0.0);   ///< m/s^2 on the commanded velocity, per heading axis
   Vec3 max_ang_acc = Vec3(8.0, 8.0, 8.0);   ///< rad/s^2 per body axis (Sect. 4.1 swings -2..2 rad/s in 1 s)
   double max_tilt = 0.5;                    ///< |roll|, |pitch| of the reference, rad
-  double reanchor_position = 0.25;          ///< m, horizontal
+  /// m, horizontal: the largest CoM position error the reference keeps. A
+  /// robot pushed farther drags the reference along (it stays this far
+  /// behind, on the line to the robot) instead of being pulled all the way
+  /// back: after a push the planner's position PD asks for at most
+  /// Kp * reanchor_position, which the stance can deliver without slipping.
+  double reanchor_position = 0.10;
   double reanchor_orientation = 0.6;        ///< rad
 };
 
@@ -56,7 +64,7 @@ struct BodyReferenceFlags {
   bool command_clamped = false;   ///< a speed limit or the tilt limit cut the command
   bool accel_limited = false;     ///< the acceleration limit is ramping the command (normal operation)
   bool command_rejected = false;  ///< the command was not finite and was replaced by zero
-  bool reanchored = false;        ///< the reference jumped to the measured state this tick
+  bool reanchored = false;        ///< the reference was moved towards the measured state this tick
 };
 
 /// The desired body motion of eqs. 6-9, integrated on SE(3) from the operator's
@@ -114,9 +122,11 @@ class BodyReference {
     // Re-anchor when the robot is far from the reference.
     if (finite(p_meas) && finite(R_meas)) {
       const Vec3 dp = p_meas - s_.pos;
-      if (std::hypot(dp.x(), dp.y()) > p_.reanchor_position) {
-        s_.pos.x() = p_meas.x();
-        s_.pos.y() = p_meas.y();
+      const double e = std::hypot(dp.x(), dp.y());
+      if (e > p_.reanchor_position) {
+        const double k = 1.0 - p_.reanchor_position / e;  // move by the excess, along dp
+        s_.pos.x() += k * dp.x();
+        s_.pos.y() += k * dp.y();
         flags_.reanchored = true;
       }
       if (logSO3(s_.R.transpose() * R_meas).norm() > p_.reanchor_orientation) {

@@ -38,6 +38,7 @@ struct PlannerStatus {
   bool force_limits_active = false;   ///< the QP hit the friction pyramid or a normal-force bound
   bool gait_switched = false;         ///< the gait changed this tick
   bool gait_rejected = false;         ///< the forced gait was no GaitType value; stand used
+  bool recovery_step = false;         ///< stepping out of the stand gait after a push (StepRecoveryParams)
   ForceSource force_source = ForceSource::NoContact;  ///< where the planned forces came from
   qp::Status qp_status = qp::Status::Optimal;  ///< the force QP's status (meaningless for NoContact)
   int qp_iterations = 0;  ///< the force QP's active-set changes
@@ -73,6 +74,20 @@ struct PlannerOutput {
 
 /// Settings of every planner stage (A1 defaults; the Controller derives the
 /// model-dependent ones, ControllerConfig).
+/// Stepping out of the stand gait when pushed (issue 9). Standing, the
+/// support polygon is all the robot has; a push that moves the CoM faster
+/// than `speed` (horizontal, measured minus reference) switches to `gait`
+/// so that the footholds (eq. 10) catch the robot, and back to the
+/// requested gait once the error has stayed below `calm_speed` for `hold`.
+/// It overrides a forced stand too: a pushed robot that keeps its feet
+/// planted falls (A1, realistic plant: from 14 N s without stepping).
+struct StepRecoveryParams {
+  double speed = 0.3;              ///< m/s; <= 0: never step out of stand
+  double calm_speed = 0.1;         ///< m/s
+  double hold = 0.6;               ///< s
+  GaitType gait = GaitType::Trot;  ///< the gait stepped in
+};
+
 template <int Legs>
 struct PlannerParams {
   double dt = 0.002;           ///< s, tick period (the paper runs at 500 Hz)
@@ -85,6 +100,7 @@ struct PlannerParams {
   BodyReferenceParams body;     ///< keep body.ground_height == foothold.ground_height
   FootholdParams<Legs> foothold;  ///< eq. 10 gains and limits
   ContactForceParams force;     ///< force.body: set mass/inertia from the robot model
+  StepRecoveryParams recovery;  ///< stepping out of stand when pushed
 };
 
 /// One planner tick (paper Sect. 2, Fig. 2): body reference, gait, footholds,
@@ -105,6 +121,8 @@ class MotionPlanner {
     body_.reset(m.com_pos, m.R);
     gait_.reset(GaitType::Stand);
     force_.reset();
+    recovering_ = false;
+    calm_time_ = 0.0;
     const auto& ref = body_.state();
     for (int i = 0; i < Legs; ++i) {
       hold_[i] = m.foot_pos[i].allFinite() ? m.foot_pos[i] : nominalFoot(i, ref.pos, yawOf(ref.R));
@@ -154,9 +172,27 @@ class MotionPlanner {
   BodyReference body_;
   FootholdPlanner<Legs> foothold_;
   ContactForcePlanner<Legs> force_;
+  // Step recovery: is the stand gait overridden, and for how long has the
+  // velocity error been calm.
+  bool recoveryStep(const MeasuredState<Legs>& m, const BodyReferenceState& ref, bool valid) {
+    const StepRecoveryParams& r = p_.recovery;
+    const double e = valid ? std::hypot(m.com_vel.x() - ref.vel.x(), m.com_vel.y() - ref.vel.y()) : 0.0;
+    if (!recovering_ && r.speed > 0.0 && gait_.gait() == GaitType::Stand && e > r.speed) {
+      recovering_ = true;
+      calm_time_ = 0.0;
+    }
+    if (recovering_) {
+      calm_time_ = e < r.calm_speed ? calm_time_ + p_.dt : 0.0;
+      if (calm_time_ >= r.hold) recovering_ = false;
+    }
+    return recovering_;
+  }
+
   std::array<Vec3, Legs> hold_{}, start_{}, target_{};
   Output out_;
   bool initialized_ = false;
+  bool recovering_ = false;
+  double calm_time_ = 0.0;
 };
 
 template <int Legs>
@@ -168,7 +204,8 @@ auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionComma
   body_.update(dt, c.lin_vel, c.ang_vel, m.com_pos, m.R);
   const BodyReferenceState& ref = body_.state();
   const double speed = std::hypot(ref.v_body.x(), ref.v_body.y()) + p_.turn_radius * std::abs(ref.w_body.z());
-  gait_.update(dt, speed, c.gait);
+  const bool recovery = recoveryStep(m, ref, valid);
+  gait_.update(dt, speed, recovery ? std::optional<GaitType>(p_.recovery.gait) : c.gait);
 
   // Planning inputs: measured, or the reference when the estimate is broken.
   const Vec3 pc = valid ? m.com_pos : ref.pos;
@@ -218,6 +255,7 @@ auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionComma
   st.force_limits_active = fr.limits_active;
   st.gait_switched = gait_.switched();
   st.gait_rejected = gait_.forcedRejected();
+  st.recovery_step = recovery;
   st.force_source = fr.source;
   st.qp_status = fr.qp_status;
   st.qp_iterations = fr.qp_iterations;

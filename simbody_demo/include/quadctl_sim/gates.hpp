@@ -55,7 +55,7 @@ inline std::vector<std::string> evaluateGates(const Scenario& sc, const GateInpu
   // estimate: the tracking targets are on the true state, so a poor estimate
   // shows there too, but these name the cause. Yaw and horizontal position are
   // unobservable (they drift) and are reported, not gated.
-  if (M.count("est_velocity_rms_error_mps")) {
+  if (sc.gate_estimate && M.count("est_velocity_rms_error_mps")) {
     std::snprintf(buf, sizeof buf, "estimated base velocity RMS error %.3f <= %.2f m/s",
                   get("est_velocity_rms_error_mps"), kMaxEstVelocityRms);
     need(get("est_velocity_rms_error_mps") <= kMaxEstVelocityRms, buf);

@@ -146,6 +146,13 @@ class QuadctlController : public ControllerBase<ModelT> {
     if (k == "dob.max_force") return cfg.disturbance.max_force.setConstant(x[0]), true;
     if (k == "dob.max_torque") return cfg.disturbance.max_torque.setConstant(x[0]), true;
     if (k == "coulomb_velocity") return cfg.gains.coulomb_velocity = x[0], true;
+    if (k == "body.reanchor_position") return cfg.planner.body.reanchor_position = x[0], true;
+    if (k == "recovery.speed") return cfg.planner.recovery.speed = x[0], true;
+    if (k == "foothold.K") return cfg.planner.foothold.K = x[0], true;
+    if (k == "foothold.max_reach") return cfg.planner.foothold.max_reach = x[0], true;
+    if (k == "div.stand_com") return cfg.safety.divergence.stand_com = x[0], true;
+    if (k == "div.warn_com") return cfg.safety.divergence.warn_com = x[0], true;
+    if (k == "div.stand_orientation") return cfg.safety.divergence.stand_orientation = x[0], true;
     for (int i = 0; i < 6; ++i) {
       if (k == "planner.kp." + std::to_string(i)) return cfg.planner.force.gains.kp[i] = x[0], true;
       if (k == "planner.kd." + std::to_string(i)) return cfg.planner.force.gains.kd[i] = x[0], true;

@@ -89,6 +89,10 @@ struct Scenario {
   bool start_lying = false;
   double max_standup_height_error = 0.03;  ///< m, true trunk height vs nominal at the hand-over
   double max_standup_torque_step = 3.0;    ///< N m, largest tick-to-tick step of an applied joint torque
+  /// The Pipeline's estimate is held to the RMS limits of gates.hpp; a kick
+  /// probe measures survival only (a 25 N s kick makes the feet slip, and
+  /// what the estimate does then is not the question).
+  bool gate_estimate = true;
   double max_yaw_drift = -1.0;             ///< rad, estimated-yaw drift over the run (< 0: not gated)
   // Stale state (issue 10): the robot's state stops reaching the controller
   // over [outage_start, outage_start + outage_duration) (scenario time).
@@ -231,6 +235,7 @@ inline bool kickScenario(const std::string& mode, const std::string& direction, 
   } else return false;
   s.duration = 4.0;
   s.min_impulse = 0.0;
+  s.gate_estimate = false;
   s.description = "kick of " + std::to_string(impulse) + " N s towards " + direction + " (0.1 s) while " +
                   (mode == "walk" ? std::string("trotting at 0.5 m/s") : mode == "trot" ? std::string("trotting in place") : std::string("standing"));
   return true;
