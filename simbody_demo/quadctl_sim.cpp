@@ -60,7 +60,7 @@ namespace {
 
 void usage() {
   std::fprintf(stderr,
-               "usage: quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,all} --out DIR [--duration S]\n"
+               "usage: quadctl_sim [--robot {a1,go2}] --scenario {twist,turn,gaits,push,stand,stiffness,standup,outage,all} --out DIR [--duration S]\n"
                "                   [--no-plots] [--noise] [--mu MU] [--controller {quadctl,pipeline,planner-jt,stand,limp}]\n"
                "                   [--integrator {cpodes,cpodes-functional,cpodes-adams,rk,rk3,verlet,euler,euler-ec}] [--accuracy A] [--settle S]\n"
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
