@@ -2,14 +2,30 @@
 //   BM_PipelineTick        Pipeline::tick: guards + attitude + contact
 //                          estimation + kinematic-inertial KF + Controller::tick
 //                          + safety, on the synthetic trot as LowStates
-//   BM_ControlTick_Trot    Controller::tick alone on the same states (the
-//                          same as bench_wbc's, repeated here so the two
-//                          medians come from one run)
+//   BM_ControlTick_Trot    Controller::tick alone on the synthetic trot's
+//                          states (the same as bench_wbc's, repeated here so
+//                          the medians come from one run)
+//   BM_ControlTick_Estimated  Controller::tick alone on the states the
+//                          Pipeline's estimator makes of the same LowStates
+//                          (recorded once): the Controller's work in
+//                          BM_PipelineTick
 //   BM_EstimationStages    the estimation stages alone (attitude, leg
 //                          kinematics, contact, KF) -- what the pipeline adds
+// BM_PipelineTick - BM_ControlTick_Trot is NOT the pipeline's cost: the
+// synthetic trot moves the joints without keeping the stance feet still, so
+// leg odometry disagrees with the trot's base motion and the estimated state
+// is another state. The Controller then re-anchors its reference on 10-40 %
+// of the ticks (vs < 1 %), hits the friction and torque limits more often
+// and solves more level QPs (counters reanchored, wbc_qp_solves). Callgrind
+// on these loops (3000 ticks, -O3): Controller::tick 262k instructions on
+// the synthetic states, 279k on the estimated ones, Pipeline::tick 299k. Compare
+// BM_PipelineTick with BM_ControlTick_Estimated. The counters are per-tick
+// means of the Controller's diagnostics (stage *_us: wall time).
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "quadctl/control/instantiate.hpp"
 #include "quadctl/control/pipeline.hpp"
@@ -67,6 +83,80 @@ Pipe& activePipeline() {
   return p;
 }
 
+/// The states the Pipeline's estimator makes of the LowStates BM_PipelineTick
+/// feeds (a fresh Pipeline, stood up like activePipeline()), 5000 ticks.
+const std::vector<control::Controller<A1>::State>& estimatedStates() {
+  static std::vector<control::Controller<A1>::State> states;
+  if (states.empty()) {
+    auto p = std::make_unique<Pipe>(a1());  // ~0.5 MB: not on the stack
+    Pipe::LowState s;
+    s.q = control::nominalPosture<A1>();
+    for (int l = 0; l < 4; ++l) s.foot_force[l] = 30.0;
+    control::MotionCommand stand;
+    stand.gait = planner::GaitType::Stand;
+    for (int k = 0; k < 3000 && p->mode() != control::PipelineMode::Active; ++k) {
+      if (p->mode() == control::PipelineMode::Passive) p->requestStandUp();
+      p->tick(s, stand);
+      ++s.sequence;
+      s.time += 0.002;
+    }
+    quadctl_bench::SyntheticTrot<A1> trot;
+    control::MotionCommand cmd;
+    cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
+    cmd.gait = planner::GaitType::Trot;
+    states.resize(5000);
+    for (int k = 0; k < 5000; ++k) {
+      lowStateAt(trot, k * 0.002, 1000000 + k, s);
+      p->tick(s, cmd);
+      auto& st = states[k];
+      st.q = p->stateEstimator().q();
+      st.v = p->stateEstimator().v();
+      for (int l = 0; l < 4; ++l) {
+        st.contact[l] = p->diagnostics().contact[l].contact;
+        st.swing_extension[l] = p->diagnostics().contact[l].extension;
+      }
+    }
+  }
+  return states;
+}
+
+/// Per-tick means of what the Controller did (its Diagnostics), as counters:
+/// the QP work explains differences in cost between the benchmarks.
+struct TickStats {
+  double ticks = 0, qp_solves = 0, qp_iterations = 0, backtracks = 0, levels = 0, contacts = 0, relaxed = 0,
+         planner_qp_iterations = 0, safe_mode = 0, reanchored = 0, wbc_us = 0, planner_us = 0, terms_us = 0;
+  void add(const control::Diagnostics<4>& d) {
+    ticks += 1;
+    qp_solves += d.wbc.qp_solves;
+    qp_iterations += d.wbc.qp_iterations;
+    backtracks += d.wbc.backtracks;
+    levels += d.wbc.num_levels;
+    contacts += d.wbc.num_contacts;
+    relaxed += d.wbc.hard_relaxed;
+    planner_qp_iterations += d.planner.qp_iterations;
+    safe_mode += d.safe_mode;
+    reanchored += d.planner.reference_reanchored;
+    wbc_us += d.stage_us[static_cast<int>(control::Stage::Wbc)];
+    planner_us += d.stage_us[static_cast<int>(control::Stage::Planner)];
+    terms_us += d.stage_us[static_cast<int>(control::Stage::RobotTerms)];
+  }
+  void report(benchmark::State& state) const {
+    const double n = ticks > 0 ? ticks : 1;
+    state.counters["wbc_qp_solves"] = qp_solves / n;
+    state.counters["wbc_qp_iters"] = qp_iterations / n;
+    state.counters["wbc_backtracks"] = backtracks / n;
+    state.counters["wbc_levels"] = levels / n;
+    state.counters["wbc_contacts"] = contacts / n;
+    state.counters["wbc_relaxed"] = relaxed / n;
+    state.counters["planner_qp_iters"] = planner_qp_iterations / n;
+    state.counters["safe_mode"] = safe_mode / n;
+    state.counters["reanchored"] = reanchored / n;
+    state.counters["wbc_us"] = wbc_us / n;
+    state.counters["planner_us"] = planner_us / n;
+    state.counters["terms_us"] = terms_us / n;
+  }
+};
+
 }  // namespace
 
 static void BM_PipelineTick(benchmark::State& state) {
@@ -78,14 +168,17 @@ static void BM_PipelineTick(benchmark::State& state) {
   cmd.gait = planner::GaitType::Trot;
   long k = 0;
   int not_active = 0;
+  TickStats stats;
   for (auto _ : state) {
     lowStateAt(trot, (k % 5000) * 0.002, 1000000 + k, s);
     const auto& out = p.tick(s, cmd);
     benchmark::DoNotOptimize(out.tau_ff.data());
     not_active += p.mode() != control::PipelineMode::Active;
+    stats.add(p.controller().diagnostics());
     ++k;
   }
   state.counters["not_active_ticks"] = not_active;
+  stats.report(state);
 }
 BENCHMARK(BM_PipelineTick);
 
@@ -98,15 +191,39 @@ static void BM_ControlTick_Trot(benchmark::State& state) {
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
   cmd.gait = planner::GaitType::Trot;
   long k = 0;
+  TickStats stats;
   for (auto _ : state) {
     trot.stateAt(m, (k % 5000) * 0.002, st.q, st.v, st.contact);
     st.time = k * 0.002;
     const auto& out = ctl.tick(st, cmd);
     benchmark::DoNotOptimize(out.tau_ff.data());
+    stats.add(ctl.diagnostics());
     ++k;
   }
+  stats.report(state);
 }
 BENCHMARK(BM_ControlTick_Trot);
+
+static void BM_ControlTick_Estimated(benchmark::State& state) {
+  const auto& states = estimatedStates();
+  static control::Controller<A1> ctl(a1());
+  control::Controller<A1>::State st;
+  control::MotionCommand cmd;
+  cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
+  cmd.gait = planner::GaitType::Trot;
+  long k = 0;
+  TickStats stats;
+  for (auto _ : state) {
+    st = states[static_cast<std::size_t>(k % 5000)];
+    st.time = k * 0.002;
+    const auto& out = ctl.tick(st, cmd);
+    benchmark::DoNotOptimize(out.tau_ff.data());
+    stats.add(ctl.diagnostics());
+    ++k;
+  }
+  stats.report(state);
+}
+BENCHMARK(BM_ControlTick_Estimated);
 
 static void BM_EstimationStages(benchmark::State& state) {
   const A1& m = a1();
