@@ -187,6 +187,11 @@ TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filt
   // sqrt(P_ii P_jj), the p, v block and all of P (swing feet: variances ~1e4
   // against 1e-5 in stance, the least well-conditioned entries).
   double d_pv = 0.0, d_feet = 0.0, d_Ppv = 0.0, d_P = 0.0, d_innov = 0.0, cross = 0.0;
+#ifdef NDEBUG
+  constexpr int kSteps = 1500;
+#else
+  constexpr int kSteps = 300;  // the sanitizer build (-O0): the dense filter is slow there
+#endif
   for (int run = 0; run < 2; ++run) {
     static Estimator est;
     static DenseReference ref;
@@ -201,7 +206,7 @@ TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filt
     ref.reset(Vec3(0, 0, 0.3), Vec3(0.1, 0, 0), hips);
     Estimator::Measurement m;
     m.contact = {true, true, true, true};
-    for (int k = 0; k < 1500; ++k) {
+    for (int k = 0; k < kSteps; ++k) {
       // Contact patterns persist for a while (0 to 4 feet), as in a gait.
       if (u(rng) < 0.05)
         for (auto& c : m.contact) c = u(rng) < 0.5;
@@ -230,7 +235,7 @@ TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filt
   MESSAGE("vs the dense filter: p, v " << d_pv << ", feet " << d_feet << ", P_pv " << d_Ppv << ", P " << d_P
           << ", innovation " << d_innov << ", cross-axis covariance " << cross);
   // Round-off only: the previous (28-row) implementation differs from the
-  // dense filter by as much (p, v ~1e-9, P of swing feet ~1e-5).
+  // dense filter by as much (1500 steps: p, v ~1e-9, P of swing feet ~1e-5).
   CHECK(d_pv < 1e-8);
   CHECK(d_feet < 1e-8);
   CHECK(d_Ppv < 1e-6);
