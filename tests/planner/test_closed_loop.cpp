@@ -105,8 +105,9 @@ TEST_CASE("closed loop: a lateral kick while trotting in place, side-step and wa
   const Vec3 p0 = rig.sim.position();
   rig.sim.kick(Vec3(0.0, 0.6, 0.0));
   double max_dy = 0.0, max_dz = 0.0;
+  bool recovery = false;  // a forced moving gait is never overridden by step recovery
   for (int k = 0; k < 2000; ++k) {
-    rig.tick();
+    recovery = recovery || rig.tick().status.recovery_step;
     max_dy = std::max(max_dy, std::abs(rig.sim.position().y() - p0.y()));
     max_dz = std::max(max_dz, std::abs(rig.sim.position().z() - rig.height()));
   }
@@ -120,6 +121,7 @@ TEST_CASE("closed loop: a lateral kick while trotting in place, side-step and wa
   const double leash = rig.planner.bodyReference().params().reanchor_position;
   CHECK(back < leash + 0.01);
   CHECK(back < max_dy - 0.05);
+  CHECK_FALSE(recovery);
   CHECK(max_dz < 0.02);
   CHECK_FALSE(rig.planner.output().status.reference_reanchored);
 }

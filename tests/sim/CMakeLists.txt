@@ -36,12 +36,27 @@ endforeach()
 # and twist, turn and push at full length through the Pipeline from
 # simulated sensors (the default controller: contact and state estimation
 # in the loop, gated on the estimate's velocity, height and tilt errors too;
-# ~40 + 75 + 70 s CPU: the rotor bodies make this plant ~8x slower). gaits
-# (160 s CPU) passes too but is left to the demo and docs/simulation.md to
-# keep CI short.
+# ~40 + 75 s CPU: the rotor bodies make this plant ~8x slower). gaits is cut
+# at 12 s, after the 1.3 m/s trot-run plateau (every gait seen; 105 s CPU;
+# the full 24 s is in the demo), push at its first kick and return window
+# (4.6 s, 35 s CPU).
 quadctl_sim_test(sim_stiffness_realistic pass --scenario;stiffness;--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
-foreach(sc twist turn push)
+foreach(sc twist turn)
   quadctl_sim_test(sim_${sc}_realistic pass --scenario;${sc};--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
+endforeach()
+quadctl_sim_test(sim_gaits_realistic_short pass --scenario;gaits;--duration;12;--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
+quadctl_sim_test(sim_push_realistic_short pass --scenario;push;--duration;4.6;--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
+# Issue 9's push margin: one 20 N s side kick (0.1 s) while trotting in
+# place (40 s CPU); scripts/push_margin.py scans every mode and direction
+# for the first fall (docs/robustness.md).
+quadctl_sim_test(sim_kick_trot_20_realistic pass --kick;trot;left;20;--plant;realistic;--controller;pipeline;--no-plots;--log-every;10)
+# A corner of the envelope sweep (scripts/sweep.py --design corner runs turn,
+# gaits and push at both corners; the full sweep is off CI): the shortened
+# push at everything-low (no rotors, trunk -25 %; 5 s CPU) and at
+# everything-high (damping 2.5, Coulomb 0.35, rotor 0.015, trunk +20 %,
+# 3 kg payload 3 cm forward, 2 ticks of latency; 40 s CPU).
+foreach(pl envelope-low envelope-high)
+  quadctl_sim_test(sim_push_${pl}_short pass --scenario;push;--duration;4.6;--plant;${pl};--controller;pipeline;--no-plots;--log-every;10)
 endforeach()
 # Issue 10 through the Pipeline on the realistic plant (gates.hpp): standup =
 # from lying on the folded legs to the nominal height (within 0.03 m at the

@@ -16,7 +16,12 @@
 //   Damping  e_R > damping_orientation for escalate_time: a fault
 //            (SafetyReason::Diverged), the safety supervisor's damping.
 // Thresholds in DivergenceConfig (part of SafetyConfig, changeable between
-// ticks). Heap-free, no exceptions.
+// ticks). The body reference is dragged along to stay within
+// planner.body.reanchor_position (0.10 m) of the measured CoM horizontally,
+// so a push alone does not reach stand_com: e_c then mostly measures the
+// height. A pushed robot steps: the planner's StepRecoveryParams override
+// the stand gait, a forced one too, while the CoM velocity error is large.
+// Heap-free, no exceptions.
 #include <array>
 #include <cmath>
 

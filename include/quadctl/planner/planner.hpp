@@ -72,15 +72,14 @@ struct PlannerOutput {
   PlannerStatus status;  ///< what else happened this tick
 };
 
-/// Settings of every planner stage (A1 defaults; the Controller derives the
-/// model-dependent ones, ControllerConfig).
 /// Stepping out of the stand gait when pushed (issue 9). Standing, the
 /// support polygon is all the robot has; a push that moves the CoM faster
 /// than `speed` (horizontal, measured minus reference) switches to `gait`
 /// so that the footholds (eq. 10) catch the robot, and back to the
 /// requested gait once the error has stayed below `calm_speed` for `hold`.
-/// It overrides a forced stand too: a pushed robot that keeps its feet
-/// planted falls (A1, realistic plant: from 14 N s without stepping).
+/// It overrides a forced stand too (a pushed robot that keeps its feet
+/// planted falls: A1, realistic plant, from 14 N s without stepping), never
+/// a forced moving gait.
 struct StepRecoveryParams {
   double speed = 0.3;              ///< m/s; <= 0: never step out of stand
   double calm_speed = 0.1;         ///< m/s
@@ -88,6 +87,8 @@ struct StepRecoveryParams {
   GaitType gait = GaitType::Trot;  ///< the gait stepped in
 };
 
+/// Settings of every planner stage (A1 defaults; the Controller derives the
+/// model-dependent ones, ControllerConfig).
 template <int Legs>
 struct PlannerParams {
   double dt = 0.002;           ///< s, tick period (the paper runs at 500 Hz)
@@ -174,8 +175,13 @@ class MotionPlanner {
   ContactForcePlanner<Legs> force_;
   // Step recovery: is the stand gait overridden, and for how long has the
   // velocity error been calm.
-  bool recoveryStep(const MeasuredState<Legs>& m, const BodyReferenceState& ref, bool valid) {
+  bool recoveryStep(const MeasuredState<Legs>& m, const BodyReferenceState& ref, bool valid,
+                    const std::optional<GaitType>& requested) {
     const StepRecoveryParams& r = p_.recovery;
+    if (requested && *requested != GaitType::Stand) {  // a moving gait asked for: that one steps
+      recovering_ = false;
+      return false;
+    }
     const double e = valid ? std::hypot(m.com_vel.x() - ref.vel.x(), m.com_vel.y() - ref.vel.y()) : 0.0;
     if (!recovering_ && r.speed > 0.0 && gait_.gait() == GaitType::Stand && e > r.speed) {
       recovering_ = true;
@@ -204,7 +210,7 @@ auto MotionPlanner<Legs>::update(const MeasuredState<Legs>& m, const MotionComma
   body_.update(dt, c.lin_vel, c.ang_vel, m.com_pos, m.R);
   const BodyReferenceState& ref = body_.state();
   const double speed = std::hypot(ref.v_body.x(), ref.v_body.y()) + p_.turn_radius * std::abs(ref.w_body.z());
-  const bool recovery = recoveryStep(m, ref, valid);
+  const bool recovery = recoveryStep(m, ref, valid, c.gait);
   gait_.update(dt, speed, recovery ? std::optional<GaitType>(p_.recovery.gait) : c.gait);
 
   // Planning inputs: measured, or the reference when the estimate is broken.
