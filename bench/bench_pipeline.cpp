@@ -182,10 +182,10 @@ static void BM_PipelineTick(benchmark::State& state) {
 }
 BENCHMARK(BM_PipelineTick);
 
-static void BM_ControlTick_Trot(benchmark::State& state) {
-  const A1& m = a1();
-  static control::Controller<A1> ctl(m);
-  quadctl_bench::SyntheticTrot<A1> trot;
+// The Controller alone, commanded a 0.3 m/s trot; `fill(k, st)` supplies
+// tick k's state (the two baselines differ only there).
+template <class Fill>
+static void runControlTicks(benchmark::State& state, control::Controller<A1>& ctl, Fill fill) {
   control::Controller<A1>::State st;
   control::MotionCommand cmd;
   cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
@@ -193,7 +193,7 @@ static void BM_ControlTick_Trot(benchmark::State& state) {
   long k = 0;
   TickStats stats;
   for (auto _ : state) {
-    trot.stateAt(m, (k % 5000) * 0.002, st.q, st.v, st.contact);
+    fill(k, st);
     st.time = k * 0.002;
     const auto& out = ctl.tick(st, cmd);
     benchmark::DoNotOptimize(out.tau_ff.data());
@@ -202,26 +202,23 @@ static void BM_ControlTick_Trot(benchmark::State& state) {
   }
   stats.report(state);
 }
+
+static void BM_ControlTick_Trot(benchmark::State& state) {
+  const A1& m = a1();
+  static control::Controller<A1> ctl(m);
+  quadctl_bench::SyntheticTrot<A1> trot;
+  runControlTicks(state, ctl, [&](long k, control::Controller<A1>::State& st) {
+    trot.stateAt(m, (k % 5000) * 0.002, st.q, st.v, st.contact);
+  });
+}
 BENCHMARK(BM_ControlTick_Trot);
 
 static void BM_ControlTick_Estimated(benchmark::State& state) {
   const auto& states = estimatedStates();
   static control::Controller<A1> ctl(a1());
-  control::Controller<A1>::State st;
-  control::MotionCommand cmd;
-  cmd.lin_vel = Vec3(0.3, 0.0, 0.0);
-  cmd.gait = planner::GaitType::Trot;
-  long k = 0;
-  TickStats stats;
-  for (auto _ : state) {
+  runControlTicks(state, ctl, [&](long k, control::Controller<A1>::State& st) {
     st = states[static_cast<std::size_t>(k % 5000)];
-    st.time = k * 0.002;
-    const auto& out = ctl.tick(st, cmd);
-    benchmark::DoNotOptimize(out.tau_ff.data());
-    stats.add(ctl.diagnostics());
-    ++k;
-  }
-  stats.report(state);
+  });
 }
 BENCHMARK(BM_ControlTick_Estimated);
 
