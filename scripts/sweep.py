@@ -4,21 +4,30 @@ joint damping, Coulomb friction, rotor inertia, trunk mass, payload, ground
 friction and command latency, against the default controller.
 
   scripts/sweep.py --sim build/rel/simbody_demo/quadctl_sim \
-      [--design pairs|random|corner] [--levels 3] [--samples 50] [--seed 1] \
-      [--scenarios turn,gaits,push] [--duration S] [-j 2] [--out build/sweep] \
+      [--design pairs|lhs|random|corner] [--levels 3] [--samples 50] [--seed 1] \
+      [--corners] [--scenarios turn,gaits,push] [--duration S] \
+      [--durations turn=8,gaits=12,push=4.6] [-j 2] [--out build/sweep] \
       [-- extra quadctl_sim args]
 
 Designs
   pairs   every pair of axes on a LEVELS x LEVELS grid over the envelope, the
           other axes at the realistic preset's values: gives the survival
           plot over each pair of axes (OUT/pairs.png)
+  lhs     SAMPLES points of a Latin hypercube over the whole envelope
+          (seeded): every axis moves at every point, each axis's range is
+          cut into SAMPLES strata with one point in each, so every pair plot
+          shows SAMPLES points spread over that pair's square. The design
+          that fits a CPU budget: the sweep in docs/robustness.md.
   random  SAMPLES points uniform over the whole envelope (seeded)
   corner  the two extreme corners (everything low, everything high): the
           short CI check
+--corners adds those two corners to any design.
 Each grid point runs every scenario in its own process; a point passes when
 every scenario's gates pass (targets met, no fall, no QP failure, no
 safe-mode tick). The pass fraction, a table of failures and OUT/sweep.json
-are written. A full pairs sweep is hours of CPU on the realistic plant (its
+are written (OUT/pairs.png for every design but corner). Runs whose
+metrics.json already exists are not run again (--rerun forces them): an
+interrupted sweep resumes. A full pairs sweep is hours of CPU on the realistic plant (its
 rotor bodies make it ~8x slower than ideal): run it off CI.
 """
 import argparse
@@ -62,6 +71,15 @@ def design(a):
     pts = []
     if a.design == "corner":
         pts = [{k: v[1] for k, v in AXES.items()}, {k: v[2] for k, v in AXES.items()}]
+    elif a.design == "lhs":
+        rng = random.Random(a.seed)
+        n = a.samples
+        cols = {}
+        for k, v in AXES.items():
+            strata = list(range(n))
+            rng.shuffle(strata)
+            cols[k] = [v[1] + (v[2] - v[1]) * (s + rng.random()) / n for s in strata]
+        pts = [{k: cols[k][i] for k in AXES} for i in range(n)]
     elif a.design == "random":
         rng = random.Random(a.seed)
         pts = [{k: rng.uniform(v[1], v[2]) for k, v in AXES.items()} for _ in range(a.samples)]
@@ -76,16 +94,31 @@ def design(a):
                     if key not in seen:
                         seen.add(key)
                         pts.append(p)
+    if a.corners and a.design != "corner":  # first: the hardest, and the quickest answer
+        pts = [{k: v[1] for k, v in AXES.items()}, {k: v[2] for k, v in AXES.items()}] + pts
+    for p in pts:  # the plant takes whole ticks of latency
+        p["latency"] = float(int(round(p["latency"])))
     return pts
+
+
+def durations(a):
+    """Per-scenario durations: --durations turn=8,gaits=12 (then --duration for the rest)."""
+    d = {}
+    for item in filter(None, a.durations.split(",")):
+        k, v = item.split("=")
+        d[k.strip()] = float(v)
+    return d
 
 
 def run_one(a, idx, point, scenario, extra):
     d = os.path.join(a.out, f"p{idx:04d}_{scenario}")
     cmd = [a.sim, "--no-plots", "--quiet", "--plant", "realistic", "--scenario", scenario, "--out", d]
-    if a.duration:
-        cmd += ["--duration", str(a.duration)]
+    dur = durations(a).get(scenario, a.duration)
+    if dur:
+        cmd += ["--duration", str(dur)]
     cmd += args_for(point) + extra
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    if a.rerun or not os.path.exists(os.path.join(d, "metrics.json")):
+        subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         with open(os.path.join(d, "metrics.json")) as f:
             m = json.load(f)
@@ -132,12 +165,15 @@ def main():
         argv, extra = argv[:i], argv[i + 1:]
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sim", required=True)
-    ap.add_argument("--design", choices=["pairs", "random", "corner"], default="pairs")
+    ap.add_argument("--design", choices=["pairs", "lhs", "random", "corner"], default="pairs")
     ap.add_argument("--levels", type=int, default=3)
     ap.add_argument("--samples", type=int, default=50)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--scenarios", default="turn,gaits,push")
     ap.add_argument("--duration", type=float, default=0.0, help="override every scenario's duration (s)")
+    ap.add_argument("--durations", default="", help="per scenario, e.g. gaits=12,push=4.6 (s)")
+    ap.add_argument("--corners", action="store_true", help="add the two extreme corners to the design")
+    ap.add_argument("--rerun", action="store_true", help="run again even where metrics.json exists")
     ap.add_argument("-j", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", default="build/sweep")
     ap.add_argument("--min-pass", type=float, default=0.0, help="exit 1 below this pass fraction")
@@ -149,8 +185,11 @@ def main():
     res = {}
     with cf.ThreadPoolExecutor(max_workers=a.j) as ex:
         fut = {ex.submit(run_one, a, i, p, s, extra): (i, s) for i, p in enumerate(pts) for s in scen}
-        for f in cf.as_completed(fut):
+        for n_done, f in enumerate(cf.as_completed(fut), 1):
             res[fut[f]] = f.result()
+            i, s = fut[f]
+            print(f"[{n_done}/{len(fut)}] p{i:04d} {s}: {'pass' if res[fut[f]][0] else 'FAIL ' + '; '.join(res[fut[f]][1])}",
+                  flush=True)
     passed, rows = [], []
     for i, p in enumerate(pts):
         ok = all(res[(i, s)][0] for s in scen)
@@ -163,7 +202,7 @@ def main():
     print(f"passed {sum(passed)}/{len(passed)} points ({100 * frac:.1f} %)")
     with open(os.path.join(a.out, "sweep.json"), "w") as f:
         json.dump({"design": a.design, "axes": AXES, "extra_args": extra, "pass_fraction": frac, "points": rows}, f, indent=1)
-    if a.design == "pairs":
+    if a.design != "corner":
         plot_pairs(a, pts, passed)
     return 0 if frac >= a.min_pass else 1
 

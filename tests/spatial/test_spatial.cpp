@@ -1,4 +1,5 @@
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -79,6 +80,37 @@ TEST_CASE("quaternion <-> rotation round trip and sign convention") {
     const Vec3 rpy = rpyFromRotation(R);
     CHECK((rotationFromRpy(rpy) - R).norm() < 1e-12);
   }
+}
+
+TEST_CASE("shortest-arc quaternion: maps a onto b by the smallest angle, as Eigen's FromTwoVectors") {
+  std::mt19937 rng(7);
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 a = randomVec(rng), b = (k % 3 == 0 ? 10.0 : 0.1) * randomVec(rng);
+    const Quat q = quatFromTwoVectors(a, b);
+    CAPTURE(k);
+    CHECK(std::abs(q.norm() - 1.0) < 1e-14);
+    CHECK((q * a.normalized() - b.normalized()).norm() < 1e-12);
+    // The smallest rotation: its angle is the angle between a and b.
+    const double angle = 2.0 * std::atan2(q.vec().norm(), q.w());
+    CHECK(angle == doctest::Approx(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0))).epsilon(1e-9));
+    // The same rotation as Eigen's (which instantiates a JacobiSVD: kept out of the headers).
+    CHECK(q.angularDistance(Quat::FromTwoVectors(a, b)) < 1e-9);
+  }
+  // Antiparallel (the robot upside down): a half turn about an axis orthogonal to a.
+  for (const Vec3& a : {Vec3(0, 0, -1), Vec3(1, 2, 3), Vec3(-1e-3, 0, 0)}) {
+    const Quat q = quatFromTwoVectors(a, -a);
+    CHECK(std::abs(q.w()) < 1e-12);
+    CHECK(std::abs(q.vec().dot(a)) < 1e-12 * a.norm());
+    CHECK((q * a + a).norm() < 1e-12 * a.norm());
+  }
+  // Nearly antiparallel: still a unit quaternion mapping a onto b.
+  const Vec3 a(0, 0, 1), b(1e-9, 0, -1);
+  CHECK((quatFromTwoVectors(a, b) * a - b.normalized()).norm() < 1e-8);
+  // Degenerate input: identity, never NaN.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK(quatFromTwoVectors(Vec3::Zero(), Vec3::UnitZ()).isApprox(Quat::Identity()));
+  CHECK(quatFromTwoVectors(Vec3(nan, 0, 0), Vec3::UnitZ()).isApprox(Quat::Identity()));
+  CHECK(quatFromTwoVectors(Vec3::UnitX(), Vec3(0, std::numeric_limits<double>::infinity(), 0)).isApprox(Quat::Identity()));
 }
 
 TEST_CASE("SE3 composition, inverse and the SE(3) exponential") {

@@ -51,7 +51,7 @@ class AttitudeFilter {
   void alignToGravity(const Vec3& accel) noexcept {
     if (!accel.allFinite() || accel.norm() < 1e-6) return;
     const Vec3 up_body = accel.normalized();  // R' e_z
-    q_ = Quat::FromTwoVectors(up_body, Vec3::UnitZ());  // rotates body "up" onto world up
+    q_ = quatFromTwoVectors(up_body, Vec3::UnitZ());  // rotates body "up" onto world up
   }
 
   /// One Mahony step. Returns false (state kept) on non-finite input.

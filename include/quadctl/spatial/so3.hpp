@@ -121,6 +121,28 @@ inline Mat3 rotationFromRpy(const Vec3& rpy) {
   return rotZ(rpy.z()) * rotY(rpy.y()) * rotX(rpy.x());
 }
 
+/// Shortest-arc rotation taking the direction of a onto the direction of b
+/// (q * a/|a| = b/|b|), normalised, w >= 0. Antiparallel a, b: a half turn
+/// about an axis orthogonal to a. Zero or non-finite input: identity.
+/// (Eigen's Quaternion::FromTwoVectors does the same but instantiates a
+/// JacobiSVD for the antiparallel case: ~7 s of compile time in every
+/// translation unit that includes a header calling it.)
+inline Quat quatFromTwoVectors(const Vec3& a, const Vec3& b) {
+  const double na = a.norm(), nb = b.norm();
+  if (!(na > 0.0) || !(nb > 0.0) || !std::isfinite(na) || !std::isfinite(nb)) return Quat::Identity();
+  const Vec3 u = a / na, w = b / nb;
+  const double c = u.dot(w);
+  if (c < -1.0 + 1e-12) {  // antiparallel: any axis orthogonal to u
+    const Vec3 axis = u.unitOrthogonal();
+    return Quat(0.0, axis.x(), axis.y(), axis.z());
+  }
+  // q = (1 + c, u x w) / |.|: the half-angle form of the rotation by acos(c) about u x w.
+  const Vec3 x = u.cross(w);
+  Quat q(1.0 + c, x.x(), x.y(), x.z());
+  q.normalize();
+  return q;
+}
+
 /// Re-orthonormalise a rotation that accumulated round-off (polar via quaternion).
 inline Mat3 orthonormalize(const Mat3& R) { return quatFromRotation(R).toRotationMatrix(); }
 
