@@ -5,10 +5,11 @@
 #                               the A1 and plot them into build/demo/
 #   ./scripts/quadctl.sh test   install packages, then every test stage (what
 #                               CI runs, warnings are errors everywhere):
-#                                 1. GCC Release: Simbody demo, examples,
-#                                    simulation scenarios, downstream use
+#                                 1. GCC Release: Simbody demo, simulation
+#                                    scenarios, downstream use
 #                                 2. Clang Release: unit tests, benchmarks,
-#                                    header self-containment and layering
+#                                    examples, header self-containment and
+#                                    layering
 #                                 3. Clang Debug + AddressSanitizer + UBSan:
 #                                    unit tests
 #                                 4. libFuzzer on the URDF loader
@@ -77,13 +78,15 @@ api_docs() {
 test_all() {
   install_packages "${packages[@]}" "${test_packages[@]}"
 
-  stage "1/5 GCC Release -Wall -Wextra -Werror: demo, examples, simulation tests, downstream use"
+  # The examples build and run in stage 2 only: each instantiates the whole
+  # A1 stack, ~2 CPU-min apiece under GCC (~40 s under clang).
+  stage "1/5 GCC Release -Wall -Wextra -Werror: demo, simulation tests, downstream use"
   CC=gcc CXX=g++ cmake -S "$here" -B "$build/ci-gcc" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
-        -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_HEADER_CHECK=OFF "-DQUADCTL_TEST_AREAS=sim"
+        -DQUADCTL_BUILD_BENCH=OFF -DQUADCTL_BUILD_EXAMPLES=OFF -DQUADCTL_HEADER_CHECK=OFF "-DQUADCTL_TEST_AREAS=sim"
   cmake --build "$build/ci-gcc" -j"$jobs"
   (cd "$build/ci-gcc" && ctest --output-on-failure -j"$jobs")
 
-  stage "2/5 Clang Release -Wall -Wextra -Werror: unit tests, benchmarks, header checks"
+  stage "2/5 Clang Release -Wall -Wextra -Werror: unit tests, benchmarks, examples, header checks"
   CC=clang CXX=clang++ cmake -S "$here" -B "$build/ci-clang" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
         -DQUADCTL_BUILD_SIMBODY_DEMO=OFF "-DQUADCTL_TEST_AREAS=$unit_areas;headers"
   cmake --build "$build/ci-clang" -j"$jobs"

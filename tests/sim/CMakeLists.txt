@@ -80,3 +80,16 @@ foreach(sc twist turn gaits push)
 endforeach()
 quadctl_sim_test(sim_go2_stiffness_realistic pass --robot;go2;--scenario;stiffness;--plant;realistic;--controller;quadctl;--no-plots;--log-every;10)
 quadctl_sim_test(sim_go2_push_realistic_short pass --robot;go2;--scenario;push;--plant;realistic;--controller;pipeline;--duration;4.6;--no-plots;--log-every;10)
+
+# CPU seconds per run on the CI machine (2 cores, both busy): CTest -j starts
+# the most expensive first (its COST property; a fresh clone has no timing
+# history), so the last minute of the stage is not one long run alone.
+foreach(tc sim_gaits_realistic_short:73 sim_turn_realistic:66 sim_twist_realistic:57
+           sim_push_envelope-high_short:36 sim_standup_realistic:35 sim_go2_push_realistic_short:35
+           sim_kick_trot_20_realistic:34 sim_push_realistic_short:30 sim_outage_realistic:20
+           sim_go2_gaits_ideal:19 sim_gaits_ideal:18 sim_go2_stiffness_realistic:11)
+  string(REPLACE ":" ";" tc "${tc}")
+  list(GET tc 0 t)
+  list(GET tc 1 c)
+  set_tests_properties(${t} PROPERTIES COST ${c})
+endforeach()
