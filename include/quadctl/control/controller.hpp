@@ -127,7 +127,7 @@ class Controller {
   }
   const wbc::WbcReference<kLegs>& reference() const { return ref_; }  ///< the last tick's WBC reference (world frame)
   const Data<ModelT>& data() const { return data_; }  ///< the rigid-body terms of the last tick (computeAllTerms)
-  /// Joint damping and Coulomb friction identified so far (joint_friction_estimator.hpp).
+  /// Joint damping, Coulomb friction and armature error identified so far (joint_friction_estimator.hpp).
   const estimation::JointFrictionEstimator<ModelT>& frictionEstimator() const { return friction_; }
   const ModelT& model() const { return model_; }  ///< the robot
 
@@ -201,7 +201,7 @@ class Controller {
   // motor law, averaged over the last tick, against the rigid-body torque.
   void identifyFriction(const State& in) {
     const auto& fc = cfg_.friction_estimator;
-    if (!friction_.started()) friction_.reset(fc, model_.damping, model_.friction);
+    if (!friction_.started()) friction_.reset(fc, model_.damping, model_.friction, model_.armature);
     if (!sent_ || !fc.enabled) return;
     // Eq. 61 (JointCommand::torque) at both ends of the tick, each saturated as the motor does.
     const JointVector a = out_.torque(last_q_.template tail<nj>(), last_v_.template tail<nj>());
@@ -378,7 +378,8 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
       referenceJointVelocity(model_, data_, ref_, 1e-4, w_ref_);
       const bool est = cfg_.friction_estimator.enabled;
       hybridJointCommand(model_, q_, v_, sol.vdot, sol.tau, ref_.stance, cfg_.gains, planner_.params().dt, candidate_,
-                         &w_ref_, est ? &friction_.damping() : nullptr, est ? &friction_.coulomb() : nullptr);
+                         &w_ref_, est ? &friction_.damping() : nullptr, est ? &friction_.coulomb() : nullptr,
+                         est ? &friction_.armatureError() : nullptr);
       if (!candidate_.allFinite()) fault = SafetyReason::OutputNotFinite;
     }
   }
@@ -415,6 +416,7 @@ auto Controller<ModelT, ExtraTasks...>::tick(const State& in, const Command& com
   sent_ = out_.allFinite();
   dg.joint_damping_estimate = friction_.damping().mean();
   dg.joint_coulomb_estimate = friction_.coulomb().mean();
+  dg.joint_armature_error_estimate = friction_.armatureError().mean();
   dg.mode = safety_.mode();
   dg.safe_mode = dg.mode != SafetyMode::Normal;
   dg.fault_ticks = safety_.faultTicks();

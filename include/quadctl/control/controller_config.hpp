@@ -433,6 +433,10 @@ ConfigIssue validateLiveConfig(const ControllerConfig<ModelT>& c) {
   if (!pos(fe.prior_std_damping) || !pos(fe.prior_std_coulomb) || !pos(fe.residual_std))
     return fail("friction_estimator.*_std", "finite and > 0", fe.residual_std);
   if (fe.settle_ticks < 0) return fail("friction_estimator.settle_ticks", ">= 0", fe.settle_ticks);
+  if (!pos(fe.prior_std_armature)) return fail("friction_estimator.prior_std_armature", "finite and > 0", fe.prior_std_armature);
+  if (!nonneg(fe.max_armature_error))
+    return fail("friction_estimator.max_armature_error", "finite and >= 0", fe.max_armature_error);
+  if (!(std::isfinite(fe.outlier_clip))) return fail("friction_estimator.outlier_clip", "finite", fe.outlier_clip);
   const auto& s = c.safety;
   if (s.hold_ticks < 0) return fail("safety.hold_ticks", ">= 0", s.hold_ticks);
   if (s.recovery_ticks < 1) return fail("safety.recovery_ticks", ">= 1", s.recovery_ticks);

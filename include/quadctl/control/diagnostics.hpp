@@ -63,6 +63,7 @@ struct Diagnostics {
   Eigen::Matrix<double, 6, 1> disturbance = Eigen::Matrix<double, 6, 1>::Zero();
   double joint_damping_estimate = 0.0;  ///< N m s/rad, mean over the joints (joint_friction_estimator.hpp)
   double joint_coulomb_estimate = 0.0;  ///< N m, mean over the joints
+  double joint_armature_error_estimate = 0.0;  ///< kg m^2, mean over the joints (plant minus model)
   std::array<bool, Legs> missing_contact{};   ///< planned stance foot without measured contact for too long
 
   // Timing, microseconds, indexed by Stage.

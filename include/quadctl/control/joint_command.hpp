@@ -9,8 +9,10 @@
 // Kp and Kd are per joint, chosen per leg from the stance or swing gains.
 // Joint friction compensation (not in the paper): the rigid-body torque
 // tau* does not include the gearbox's friction, so
-//   tau_ff = tau* + c (D w + Fc tanh(w / v_c))
-// with D, Fc the model's <dynamics> damping and friction, c the
+//   tau_ff = tau* + c (D w + Fc tanh(w / v_c) + dI vdot)
+// with D, Fc the model's <dynamics> damping and friction (or the identified
+// ones), dI the identified armature error (the WBC's vdot at the plant's
+// rotor inertia instead of the model's; 0 without identification), c the
 // compensation fraction (JointGainConfig::friction_compensation) and w the
 // reference joint velocity (referenceJointVelocity below: what the planned
 // base and swing-foot motion asks of each joint). A velocity from the
@@ -108,7 +110,9 @@ void referenceJointVelocity(const ModelT& model, const DataT& data, const RefT& 
 /// the reference joint velocity of the friction feed-forward
 /// (referenceJointVelocity); nullptr uses v_des. damping, coulomb: the
 /// joint friction to compensate (e.g. estimation/joint_friction_estimator.hpp);
-/// nullptr uses the model's `<dynamics>`.
+/// nullptr uses the model's `<dynamics>`. armature_error: the plant's
+/// reflected rotor inertia minus the model's, fed forward as dI * vdot (the
+/// WBC solved with the model's); nullptr: none.
 template <class ModelT>
 void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector& q,
                         const typename ModelT::TangentVector& v, const typename ModelT::TangentVector& vdot,
@@ -116,7 +120,8 @@ void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector
                         const JointGainConfig<ModelT::kJointsPerLeg>& gains, double dt, JointCommand<ModelT::nj>& cmd,
                         const typename ModelT::JointVector* w_ref = nullptr,
                         const typename ModelT::JointVector* damping = nullptr,
-                        const typename ModelT::JointVector* coulomb = nullptr) {
+                        const typename ModelT::JointVector* coulomb = nullptr,
+                        const typename ModelT::JointVector* armature_error = nullptr) {
   constexpr int nj = ModelT::nj, J = ModelT::kJointsPerLeg;
   const auto qj = q.template tail<nj>();
   const auto vj = v.template tail<nj>();
@@ -129,8 +134,10 @@ void hybridJointCommand(const ModelT& model, const typename ModelT::ConfigVector
     const double w = w_ref ? (*w_ref)[i] : cmd.v_des[i];
     const double D = damping ? (*damping)[i] : model.damping[i];
     const double Fc = coulomb ? (*coulomb)[i] : model.friction[i];
+    const double inertia = armature_error ? (*armature_error)[i] * aj[i] : 0.0;
     const double friction = D * w + Fc * std::tanh(w / gains.coulomb_velocity);
-    cmd.tau_ff[i] = std::clamp(tau[i] + gains.friction_compensation * friction, -model.tau_max[i], model.tau_max[i]);
+    cmd.tau_ff[i] =
+        std::clamp(tau[i] + gains.friction_compensation * (friction + inertia), -model.tau_max[i], model.tau_max[i]);
   }
   for (int l = 0; l < ModelT::kLegs; ++l) {
     const LegGains<J>& g = stance[l] ? gains.stance : gains.swing;

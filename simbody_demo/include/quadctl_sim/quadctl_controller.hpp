@@ -95,7 +95,8 @@ class QuadctlController : public ControllerBase<ModelT> {
   ///   stance_kp stance_kd swing_kp swing_kd damping_kd    (joint gains, every joint)
   ///   friction_comp coulomb_velocity                       (joint friction feed-forward)
   ///   dob.bandwidth dob.gain dob.max_force dob.max_torque  (base-wrench disturbance observer)
-  ///   fe.enabled fe.forgetting fe.min_speed fe.settle_ticks (joint friction identification)
+  ///   fe.enabled fe.forgetting fe.min_speed fe.settle_ticks fe.max_coulomb fe.max_damping fe.outlier_clip
+  ///                                                        (joint friction identification)
   ///   planner.kp.<i> planner.kd.<i>                        (SRB PD, i = 0..5: x y z roll pitch yaw)
   /// Returns false (with a message in err) for an unknown key or a bad value.
   static bool applySetting(Config& cfg, const std::string& kv, std::string& err) {
@@ -141,6 +142,9 @@ class QuadctlController : public ControllerBase<ModelT> {
     if (k == "fe.forgetting") return cfg.friction_estimator.forgetting = x[0], true;
     if (k == "fe.min_speed") return cfg.friction_estimator.min_speed = x[0], true;
     if (k == "fe.settle_ticks") return cfg.friction_estimator.settle_ticks = static_cast<int>(x[0]), true;
+    if (k == "fe.max_coulomb") return cfg.friction_estimator.max_coulomb = x[0], true;
+    if (k == "fe.max_damping") return cfg.friction_estimator.max_damping = x[0], true;
+    if (k == "fe.outlier_clip") return cfg.friction_estimator.outlier_clip = x[0], true;
     if (k == "dob.bandwidth") return cfg.disturbance.bandwidth = x[0], true;
     if (k == "dob.gain") return cfg.disturbance.gain = x[0], true;
     if (k == "dob.max_force") return cfg.disturbance.max_force.setConstant(x[0]), true;

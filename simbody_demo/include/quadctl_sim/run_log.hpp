@@ -22,7 +22,8 @@ class RunLog {
                           "ref_wx", "ref_wy", "ref_wz", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz",
                           "v_fwd", "v_lat", "wx", "wy", "wz", "com_x", "com_y", "com_z", "com_vx", "com_vy", "com_vz",
                           "ori_err", "gait", "qp_failed", "safe_mode", "push_fx", "push_fy", "push_fz", "ctrl_time",
-                          "ctrl_total_time", "fz_sum", "integ_steps", "integ_realizations", "safety_reason"})
+                          "ctrl_total_time", "fz_sum", "integ_steps", "integ_realizations", "safety_reason",
+                          "est_joint_damping", "est_joint_coulomb"})
       col(n);
     for (int l = 0; l < L; ++l) {
       const std::string p = legName(l);
@@ -61,6 +62,9 @@ class RunLog {
     }
     for (size_t i = 0; i < stages_.size() && i < static_cast<size_t>(kMaxStages); ++i)
       log_.set(c_["stage_" + stages_[i]], out.stage_time[i]);
+    // The controller's mean identified joint friction (NaN without one).
+    log_.set(c_["est_joint_damping"], out.estimates[0]);
+    log_.set(c_["est_joint_coulomb"], out.estimates[1]);
     log_.writeRow();
   }
   void close() { log_.close(); }
