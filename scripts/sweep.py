@@ -117,7 +117,10 @@ def run_one(a, idx, point, scenario, extra):
     if dur:
         cmd += ["--duration", str(dur)]
     cmd += args_for(point) + extra
-    if a.rerun or not os.path.exists(os.path.join(d, "metrics.json")):
+    have = os.path.exists(os.path.join(d, "metrics.json"))
+    if a.report_only and not have:
+        return None, ["not run"]
+    if a.rerun or not have:
         subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         with open(os.path.join(d, "metrics.json")) as f:
@@ -174,6 +177,8 @@ def main():
     ap.add_argument("--durations", default="", help="per scenario, e.g. gaits=12,push=4.6 (s)")
     ap.add_argument("--corners", action="store_true", help="add the two extreme corners to the design")
     ap.add_argument("--rerun", action="store_true", help="run again even where metrics.json exists")
+    ap.add_argument("--report-only", action="store_true",
+                    help="run nothing: report (and plot) the points whose every scenario has a metrics.json")
     ap.add_argument("-j", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", default="build/sweep")
     ap.add_argument("--min-pass", type=float, default=0.0, help="exit 1 below this pass fraction")
@@ -188,13 +193,21 @@ def main():
         for n_done, f in enumerate(cf.as_completed(fut), 1):
             res[fut[f]] = f.result()
             i, s = fut[f]
-            print(f"[{n_done}/{len(fut)}] p{i:04d} {s}: {'pass' if res[fut[f]][0] else 'FAIL ' + '; '.join(res[fut[f]][1])}",
-                  flush=True)
+            if res[fut[f]][0] is not None:
+                print(f"[{n_done}/{len(fut)}] p{i:04d} {s}: {'pass' if res[fut[f]][0] else 'FAIL ' + '; '.join(res[fut[f]][1])}",
+                      flush=True)
+    # Points with a scenario not run (--report-only on an interrupted sweep) are left out.
+    complete = [i for i in range(len(pts)) if all(res[(i, s)][0] is not None for s in scen)]
+    if len(complete) < len(pts):
+        print(f"{len(pts) - len(complete)} of {len(pts)} points incomplete: left out")
+    idx = {i: k for k, i in enumerate(complete)}
+    pts = [pts[i] for i in complete]
+    res = {(idx[i], s): v for (i, s), v in res.items() if i in idx}
     passed, rows = [], []
     for i, p in enumerate(pts):
         ok = all(res[(i, s)][0] for s in scen)
         passed.append(ok)
-        rows.append({"point": p, "pass": ok, "scenarios": {s: {"pass": res[(i, s)][0], "failures": res[(i, s)][1]} for s in scen}})
+        rows.append({"id": f"p{complete[i]:04d}", "point": p, "pass": ok, "scenarios": {s: {"pass": res[(i, s)][0], "failures": res[(i, s)][1]} for s in scen}})
         if not ok:
             bad = [f"{s}: {'; '.join(res[(i, s)][1]) or 'failed'}" for s in scen if not res[(i, s)][0]]
             print("FAIL " + " ".join(f"{k}={v:.3g}" for k, v in p.items()) + " | " + " | ".join(bad))
