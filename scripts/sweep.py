@@ -51,6 +51,19 @@ AXES = {
 }
 
 
+# The gated figures reported with their worst value over the sweep (the
+# thresholds are scenarios.hpp's / gates.hpp's, copied for the report only:
+# pass / fail is the simulator's).
+MARGINS = [
+    ("turn", "rms_forward_speed_error_mps", 0.10),
+    ("turn", "rms_yaw_rate_error_radps", 0.15),
+    ("turn", "est_velocity_rms_error_mps", 0.10),
+    ("gaits", "max_height_error_m", 0.04),
+    ("gaits", "est_velocity_rms_error_mps", 0.10),
+    ("push", "return_distance_m", 0.15),
+]
+
+
 def args_for(point):
     out = []
     for k, v in point.items():
@@ -108,6 +121,15 @@ def durations(a):
         k, v = item.split("=")
         d[k.strip()] = float(v)
     return d
+
+
+def metric(a, idx, scenario, key):
+    try:
+        with open(os.path.join(a.out, f"p{idx:04d}_{scenario}", "metrics.json")) as f:
+            v = json.load(f).get(key)
+        return float(v) if v is not None else None
+    except (OSError, ValueError):
+        return None
 
 
 def run_one(a, idx, point, scenario, extra):
@@ -211,6 +233,15 @@ def main():
         if not ok:
             bad = [f"{s}: {'; '.join(res[(i, s)][1]) or 'failed'}" for s in scen if not res[(i, s)][0]]
             print("FAIL " + " ".join(f"{k}={v:.3g}" for k, v in p.items()) + " | " + " | ".join(bad))
+    print("worst value over the points (gate):")
+    for sc, key, gate in MARGINS:
+        if sc not in scen:
+            continue
+        vals = [(metric(a, complete[i], sc, key), complete[i]) for i in range(len(pts))]
+        vals = [(v, i) for v, i in vals if v is not None]
+        if vals:
+            v, i = max(vals)
+            print(f"  {sc} {key}: {v:.4g} at p{i:04d} (gate {gate}); median {sorted(x for x, _ in vals)[len(vals) // 2]:.4g}")
     frac = sum(passed) / len(passed) if passed else 0.0
     print(f"passed {sum(passed)}/{len(passed)} points ({100 * frac:.1f} %)")
     with open(os.path.join(a.out, "sweep.json"), "w") as f:
