@@ -42,9 +42,9 @@ struct JointFrictionEstimatorConfig {
   double prior_std_coulomb = 0.3;   ///< N m, confidence in the model's Fc at start
   double residual_std = 0.3;        ///< N m, expected torque noise (scales the covariance)
   /// Innovations are clipped to +- outlier_clip * residual_std (Huber-type
-  /// robust RLS; <= 0: no clipping). A foot that scuffs the ground or a
-  /// driver at its torque limit gives residuals of several N m for a few
-  /// ticks; unclipped, a handful of them moved Fc by 0.3-0.8 N m.
+  /// robust RLS; <= 0: no clipping): a guard against the few ticks of a
+  /// scuffing foot or a saturated driver. Alone it did not remove the
+  /// armature bias (Fc still ~1 N m on the ideal plant): dI did.
   double outlier_clip = 3.0;
   bool identify_armature = true;    ///< fit dI (else it stays 0 and the fit is the 2-term one)
   double prior_std_armature = 0.005;  ///< kg m^2, confidence in the model's armature at start
