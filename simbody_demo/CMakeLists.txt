@@ -18,6 +18,10 @@ target_compile_options(quadctl_sim PRIVATE ${QUADCTL_WARNINGS} -UNDEBUG)
 target_compile_definitions(quadctl_sim PRIVATE
   QUADCTL_SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py")
 
-# quadctl's Controller drives the robot (a1_stack.cpp compiles it once);
-# the stand, planner-jt and limp controllers are for the harness's own tests.
-target_sources(quadctl_sim PRIVATE a1_stack.cpp)
+# quadctl's Controller drives the robot (a1_stack.cpp compiles it once, as
+# an object library that tests/sim's test_sim_harness links too); the stand,
+# planner-jt and limp controllers are for the harness's own tests.
+add_library(quadctl_sim_stack OBJECT a1_stack.cpp)
+target_link_libraries(quadctl_sim_stack PUBLIC quadctl::quadctl)
+target_compile_options(quadctl_sim_stack PRIVATE ${QUADCTL_WARNINGS} -UNDEBUG)
+target_link_libraries(quadctl_sim PRIVATE quadctl_sim_stack)

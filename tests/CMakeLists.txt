@@ -1,28 +1,40 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
-# Compiled once per build and linked into every test: doctest's main, the
-# counting operator new/delete, and the A1-shaped control stack (the most
-# expensive templates; a1_stack.hpp makes test files use this copy).
-add_library(quadctl_test_support OBJECT support/test_main.cpp support/alloc_counter.cpp support/a1_stack.cpp)
-target_link_libraries(quadctl_test_support PUBLIC quadctl::quadctl doctest::doctest)
-target_include_directories(quadctl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# Compiled once per build and linked into every test: doctest's main and
+# the counting operator new/delete (quadctl_test_support), and the A1-shaped
+# control stack (quadctl_test_a1_stack: the most expensive templates;
+# a1_stack.hpp makes test files use this copy). test_sim_harness links
+# quadctl_sim's copy instead (NO_A1_STACK), so a build of the sim area alone
+# (CI's GCC stage) compiles the stack once, not twice; EXCLUDE_FROM_ALL
+# builds this one only when a test links it.
+add_library(quadctl_test_flags INTERFACE)
+target_link_libraries(quadctl_test_flags INTERFACE quadctl::quadctl doctest::doctest)
+target_include_directories(quadctl_test_flags INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # _GLIBCXX_ASSERTIONS: std::array / std::vector indexing is bounds-checked in
 # every test (an out-of-range index aborts instead of reading garbage).
-target_compile_definitions(quadctl_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC _GLIBCXX_ASSERTIONS)
-target_compile_options(quadctl_test_support PRIVATE ${QUADCTL_WARNINGS})
+target_compile_definitions(quadctl_test_flags INTERFACE EIGEN_RUNTIME_NO_MALLOC _GLIBCXX_ASSERTIONS)
 if(QUADCTL_SANITIZE)
-  target_compile_options(quadctl_test_support PUBLIC
+  target_compile_options(quadctl_test_flags INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(quadctl_test_support PUBLIC -fsanitize=address,undefined)
+  target_link_options(quadctl_test_flags INTERFACE -fsanitize=address,undefined)
 endif()
+add_library(quadctl_test_support OBJECT support/test_main.cpp support/alloc_counter.cpp)
+target_link_libraries(quadctl_test_support PUBLIC quadctl_test_flags)
+target_compile_options(quadctl_test_support PRIVATE ${QUADCTL_WARNINGS})
+add_library(quadctl_test_a1_stack OBJECT EXCLUDE_FROM_ALL support/a1_stack.cpp)
+target_link_libraries(quadctl_test_a1_stack PUBLIC quadctl_test_flags)
+target_compile_options(quadctl_test_a1_stack PRIVATE ${QUADCTL_WARNINGS})
 
-# quadctl_add_test(NAME SOURCES... [LIBS libs...] [SIMBODY])
+# quadctl_add_test(NAME SOURCES... [LIBS libs...] [SIMBODY] [NO_A1_STACK])
 # One doctest executable per area; each TEST_CASE becomes a CTest test.
 function(quadctl_add_test name)
-  cmake_parse_arguments(T "SIMBODY" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "SIMBODY;NO_A1_STACK" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE quadctl_test_support ${T_LIBS})
+  if(NOT T_NO_A1_STACK)
+    target_link_libraries(${name} PRIVATE quadctl_test_a1_stack)
+  endif()
   target_compile_options(${name} PRIVATE ${QUADCTL_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     QUADCTL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -9,8 +9,10 @@
 #    metrics.json "pass": true, "fell": false, i.e. no fall and every target
 #    of issue 6 met (thresholds in scenarios.hpp, not loosened here).
 #    The scenarios run at full length (about 1.5 min in all on 2 cores).
+# It links quadctl_sim's compiled A1 stack (simbody_demo/a1_stack.cpp, the
+# same -UNDEBUG as this file) rather than compiling the tests' own copy.
 quadctl_add_test(test_sim_harness test_sim_harness.cpp
-  LIBS quadctl::urdf SIMBODY)
+  LIBS quadctl::urdf quadctl_sim_stack SIMBODY NO_A1_STACK)
 target_include_directories(test_sim_harness PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
 
 function(quadctl_sim_test name expect)

@@ -10,7 +10,7 @@
 #include "quadctl_sim/robots.hpp"
 #include "quadctl_sim/runner.hpp"
 #include "quadctl_sim/stand_controller.hpp"
-#include "a1_stack.hpp"  // the A1 stack is compiled once, in the test support library
+#include "a1_stack.hpp"  // extern: the A1 stack is compiled once, in quadctl_sim_stack
 
 using namespace quadctl_sim;
 using A1 = quadctl::Model<4, 3>;
