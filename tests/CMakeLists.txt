@@ -20,6 +20,8 @@ if(QUADCTL_SANITIZE)
   target_link_options(quadctl_test_flags INTERFACE -fsanitize=address,undefined)
 endif()
 add_library(quadctl_test_support OBJECT support/test_main.cpp support/alloc_counter.cpp)
+# doctest's implementation and the replaced operator new stay in their own units.
+set_target_properties(quadctl_test_support PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(quadctl_test_support PUBLIC quadctl_test_flags)
 target_compile_options(quadctl_test_support PRIVATE ${QUADCTL_WARNINGS})
 add_library(quadctl_test_a1_stack OBJECT EXCLUDE_FROM_ALL support/a1_stack.cpp)

@@ -21,6 +21,9 @@ using Quad = Model<4, 3>;  // A1 and Go2 alike
 using Ctl = Controller<Quad>;
 using Cfg = ControllerConfig<Quad>;
 
+// A named namespace around the file: its helpers do not collide with the
+// other files' of this test in a unity build (CMAKE_UNITY_BUILD, CI).
+namespace config_test {
 namespace {
 
 const Quad& a1() {
@@ -302,3 +305,5 @@ TEST_CASE("config: legs the posture rule does not know need q_nominal, and say s
   Ctl ctl(m, cfg);
   CHECK((ctl.config().q_nominal == nominalPosture<Quad>()));
 }
+
+}  // namespace config_test

@@ -39,6 +39,9 @@ static_assert(noexcept(std::declval<qp::Solver<12, 0, 20>&>().solve(std::declval
                                                                    std::declval<qp::Result<12, 0, 20>&>())),
               "qp::Solver::solve is noexcept");
 
+// A named namespace around the file: its helpers do not collide with the
+// other files' of this test in a unity build (CMAKE_UNITY_BUILD, CI).
+namespace controller_fuzz_test {
 namespace {
 const A1& a1() {
   static const A1 m = loadUrdf<4, 3>(std::string(QUADCTL_MODEL_DIR) + "/a1/a1.urdf").model;
@@ -233,3 +236,5 @@ TEST_CASE("controller fuzz: random finite and non-finite states, commands and co
     CHECK(safe > 0);
   }
 }
+
+}  // namespace controller_fuzz_test

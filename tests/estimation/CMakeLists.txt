@@ -7,5 +7,5 @@ endif()
 # forward dynamics: minutes at -O0 under the sanitizers; -O1 keeps asserts,
 # ASan and UBSan and runs them in seconds.
 if(QUADCTL_SANITIZE)
-  set_source_files_properties(test_joint_friction.cpp PROPERTIES COMPILE_OPTIONS -O1)
+  set_source_files_properties(test_joint_friction.cpp PROPERTIES COMPILE_OPTIONS -O1 SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

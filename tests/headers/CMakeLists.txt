@@ -26,6 +26,8 @@ file(WRITE ${_after_std}.in "${_txt}")
 configure_file(${_after_std}.in ${_after_std} COPYONLY)
 list(APPEND _srcs ${_after_std})
 add_library(quadctl_headers_self_contained OBJECT ${_srcs})
+# Never a unity build: one header per translation unit is the check.
+set_target_properties(quadctl_headers_self_contained PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(quadctl_headers_self_contained PRIVATE quadctl::quadctl)
 if(TARGET quadctl::urdf)
   target_link_libraries(quadctl_headers_self_contained PRIVATE quadctl::urdf)

@@ -9,6 +9,9 @@
 using namespace quadctl;
 using namespace quadctl::planner;
 
+// A named namespace around the file: its helpers do not collide with the
+// other files' of this test in a unity build (CMAKE_UNITY_BUILD, CI).
+namespace body_reference_test {
 namespace {
 constexpr double kDt = 0.002;
 BodyReferenceParams unlimited() {
@@ -174,3 +177,5 @@ TEST_CASE("body reference: re-anchoring to the measured state beyond the bounds"
   ref.update(kDt, Vec3::Zero(), Vec3::Zero(), ref.state().pos, rotZ(1.0));
   CHECK_FALSE(ref.flags().reanchored);
 }
+
+}  // namespace body_reference_test

@@ -11,6 +11,9 @@
 using namespace quadctl;
 using namespace quadctl::planner;
 
+// A named namespace around the file: its helpers do not collide with the
+// other files' of this test in a unity build (CMAKE_UNITY_BUILD, CI).
+namespace contact_force_test {
 namespace {
 constexpr double kDt = 0.002;
 constexpr double kH = 0.30;
@@ -237,3 +240,5 @@ TEST_CASE("contact forces: a known disturbance wrench is subtracted from what th
   m.disturbance[0] = std::numeric_limits<double>::quiet_NaN();
   CHECK_FALSE(m.valid());
 }
+
+}  // namespace contact_force_test

@@ -10,6 +10,9 @@
 
 using namespace quadctl::planner;
 
+// A named namespace around the file: its helpers do not collide with the
+// other files' of this test in a unity build (CMAKE_UNITY_BUILD, CI).
+namespace gait_legs_test {
 namespace {
 constexpr double kDt = 0.002;
 
@@ -169,3 +172,5 @@ TEST_CASE("gait scheduler fuzz: random forced gaits, speeds and dt") {
   }
   CHECK(bad_ticks == 0);
 }
+
+}  // namespace gait_legs_test
