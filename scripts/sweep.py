@@ -4,7 +4,7 @@ joint damping, Coulomb friction, rotor inertia, trunk mass, payload, ground
 friction and command latency, against the default controller.
 
   scripts/sweep.py --sim build/rel/simbody_demo/quadctl_sim \
-      [--design pairs|lhs|random|corner] [--levels 3] [--samples 50] [--seed 1] \
+      [--design pairs|lhs|factorial|random|corner] [--levels 3] [--samples 50] [--seed 1] \
       [--corners] [--scenarios turn,gaits,push] [--duration S] \
       [--durations turn=8,gaits=12,push=4.6] [-j 2] [--out build/sweep] \
       [-- extra quadctl_sim args]
@@ -18,6 +18,14 @@ Designs
           cut into SAMPLES strata with one point in each, so every pair plot
           shows SAMPLES points spread over that pair's square. The design
           that fits a CPU budget: the sweep in docs/robustness.md.
+  factorial  the two-level fractional factorial 2^(7-3) over the box's
+          corners, resolution IV: damping, Coulomb, rotor inertia and
+          trunk mass in all 16 low/high combinations; payload's sign is
+          the product of the first three axes' signs (low = -1, high =
+          +1), mu's of the 2nd-4th, latency's of the 1st, 3rd and 4th.
+          16 points, every one a corner
+          of the envelope, both extreme corners among them, each pair of
+          axes at its 4 corners 4 times
   random  SAMPLES points uniform over the whole envelope (seeded)
   corner  the two extreme corners (everything low, everything high): the
           short CI check
@@ -93,6 +101,12 @@ def design(a):
             rng.shuffle(strata)
             cols[k] = [v[1] + (v[2] - v[1]) * (s + rng.random()) / n for s in strata]
         pts = [{k: cols[k][i] for k in AXES} for i in range(n)]
+    elif a.design == "factorial":
+        names = list(AXES)  # damping, coulomb, rotor_inertia, trunk_mass_scale, payload, mu, latency
+        for signs in itertools.product((-1, 1), repeat=4):
+            a_, b_, c_, d_ = signs
+            full = list(signs) + [a_ * b_ * c_, b_ * c_ * d_, a_ * c_ * d_]  # E=ABC, F=BCD, G=ACD
+            pts.append({k: AXES[k][1] if x < 0 else AXES[k][2] for k, x in zip(names, full)})
     elif a.design == "random":
         rng = random.Random(a.seed)
         pts = [{k: rng.uniform(v[1], v[2]) for k, v in AXES.items()} for _ in range(a.samples)]
@@ -107,7 +121,7 @@ def design(a):
                     if key not in seen:
                         seen.add(key)
                         pts.append(p)
-    if a.corners and a.design != "corner":  # first: the hardest, and the quickest answer
+    if a.corners and a.design not in ("corner", "factorial"):  # first: the hardest, and the quickest answer
         pts = [{k: v[1] for k, v in AXES.items()}, {k: v[2] for k, v in AXES.items()}] + pts
     for p in pts:  # the plant takes whole ticks of latency
         p["latency"] = float(int(round(p["latency"])))
@@ -190,7 +204,7 @@ def main():
         argv, extra = argv[:i], argv[i + 1:]
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sim", required=True)
-    ap.add_argument("--design", choices=["pairs", "lhs", "random", "corner"], default="pairs")
+    ap.add_argument("--design", choices=["pairs", "lhs", "factorial", "random", "corner"], default="pairs")
     ap.add_argument("--levels", type=int, default=3)
     ap.add_argument("--samples", type=int, default=50)
     ap.add_argument("--seed", type=int, default=1)
