@@ -184,14 +184,17 @@ def plot_pairs(a, pts, passed):
                 ax.axis("off")
                 continue
             x, y = names[j], names[i]
-            for p, ok in zip(pts, passed):
-                ax.scatter(p[x], p[y], c="tab:green" if ok else "tab:red", s=18, marker="o" if ok else "x")
+            # Failures last, large, on top: in a factorial design four points
+            # share each corner of a pair's square.
+            for p, ok in sorted(zip(pts, passed), key=lambda t: t[1], reverse=True):
+                ax.scatter(p[x], p[y], c="tab:green" if ok else "tab:red", s=18 if ok else 60,
+                           marker="o" if ok else "x", zorder=1 if ok else 3)
             if i == n - 1:
                 ax.set_xlabel(x, fontsize=7)
             if j == 0:
                 ax.set_ylabel(y, fontsize=7)
             ax.tick_params(labelsize=6)
-    fig.suptitle("survival over each pair of plant axes (green: every scenario passed)")
+    fig.suptitle("survival over each pair of plant axes (green: every scenario passed; red x: a point failed)")
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "pairs.png"), dpi=90)
 
