@@ -72,6 +72,12 @@ MARGINS = [
 ]
 
 
+def median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+
+
 def args_for(point):
     out = []
     for k, v in point.items():
@@ -258,7 +264,7 @@ def main():
         vals = [(v, i) for v, i in vals if v is not None]
         if vals:
             v, i = max(vals)
-            print(f"  {sc} {key}: {v:.4g} at p{i:04d} (gate {gate}); median {sorted(x for x, _ in vals)[len(vals) // 2]:.4g}")
+            print(f"  {sc} {key}: {v:.4g} at p{i:04d} (gate {gate}); median {median([x for x, _ in vals]):.4g}")
     frac = sum(passed) / len(passed) if passed else 0.0
     print(f"passed {sum(passed)}/{len(passed)} points ({100 * frac:.1f} %)")
     with open(os.path.join(a.out, "sweep.json"), "w") as f:
