@@ -86,17 +86,17 @@ test_all() {
   cmake --build "$build/ci-gcc" -j"$jobs"
   (cd "$build/ci-gcc" && ctest --output-on-failure -j"$jobs")
 
+  # Both clang stages build the tests as unity builds (each test executable's
+  # files in one translation unit: the headers are parsed and the templates
+  # instantiated once per test, not once per file; test_controller + test_qp
+  # under ASan 191 -> 92 CPU-s). The header check opts out (one header per
+  # unit is its point); the GCC stage and the demo keep one unit per file.
   stage "2/5 Clang Release -Wall -Wextra -Werror: unit tests, benchmarks, examples, header checks"
   CC=clang CXX=clang++ cmake -S "$here" -B "$build/ci-clang" -DCMAKE_BUILD_TYPE=Release -DQUADCTL_WERROR=ON \
         -DCMAKE_UNITY_BUILD=ON -DQUADCTL_BUILD_SIMBODY_DEMO=OFF "-DQUADCTL_TEST_AREAS=$unit_areas;headers"
   cmake --build "$build/ci-clang" -j"$jobs"
   (cd "$build/ci-clang" && ctest --output-on-failure -j"$jobs" -E '^consumer:')
 
-  # Both clang stages build the tests as unity builds (each test executable's
-  # files in one translation unit: the headers are parsed and the templates
-  # instantiated once per test, not once per file; test_controller + test_qp
-  # under ASan 191 -> 92 CPU-s). The header check opts out (one header per
-  # unit is its point); the GCC stage and the demo keep one unit per file.
   # -O0: half the compile time of -O1 under ASan, and the tests still take
   # about a minute (the 10^6-step planner test builds at -O1 regardless).
   stage "3/5 Clang Debug + AddressSanitizer + UndefinedBehaviorSanitizer: unit tests"

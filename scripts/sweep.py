@@ -23,9 +23,8 @@ Designs
           trunk mass in all 16 low/high combinations; payload's sign is
           the product of the first three axes' signs (low = -1, high =
           +1), mu's of the 2nd-4th, latency's of the 1st, 3rd and 4th.
-          16 points, every one a corner
-          of the envelope, both extreme corners among them, each pair of
-          axes at its 4 corners 4 times
+          16 points, every one a corner of the envelope, both extreme
+          corners among them, each pair of axes at its 4 corners 4 times
   random  SAMPLES points uniform over the whole envelope (seeded)
   corner  the two extreme corners (everything low, everything high): the
           short CI check
@@ -190,9 +189,9 @@ def plot_pairs(a, pts, passed):
                 ax.axis("off")
                 continue
             x, y = names[j], names[i]
-            # Failures last, large, on top: in a factorial design four points
-            # share each corner of a pair's square.
-            for p, ok in sorted(zip(pts, passed), key=lambda t: t[1], reverse=True):
+            # Failures large and on top (zorder): in a factorial design four
+            # points share each corner of a pair's square.
+            for p, ok in zip(pts, passed):
                 ax.scatter(p[x], p[y], c="tab:green" if ok else "tab:red", s=18 if ok else 60,
                            marker="o" if ok else "x", zorder=1 if ok else 3)
             if i == n - 1:

@@ -8,9 +8,12 @@
 #    check_run.cmake: a scenario passes only with exit code 0 and
 #    metrics.json "pass": true, "fell": false, i.e. no fall and every target
 #    of issue 6 met (thresholds in scenarios.hpp, not loosened here).
-#    The scenarios run at full length (about 1.5 min in all on 2 cores).
-# It links quadctl_sim's compiled A1 stack (simbody_demo/a1_stack.cpp, the
-# same -UNDEBUG as this file) rather than compiling the tests' own copy.
+#    Full length unless noted below (about 5 min of CI's GCC stage on 2 cores).
+# test_sim_harness links quadctl_sim's compiled A1 stack
+# (simbody_demo/a1_stack.cpp, the same -UNDEBUG as this file) rather than
+# compiling the tests' own copy. That copy is built without the tests'
+# EIGEN_RUNTIME_NO_MALLOC and _GLIBCXX_ASSERTIONS: the harness's own code
+# keeps them, the Controller's code it runs is quadctl_sim's, as in the demo.
 quadctl_add_test(test_sim_harness test_sim_harness.cpp
   LIBS quadctl::urdf quadctl_sim_stack SIMBODY NO_A1_STACK)
 target_include_directories(test_sim_harness PRIVATE ${PROJECT_SOURCE_DIR}/simbody_demo/include)
