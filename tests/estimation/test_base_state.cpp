@@ -132,3 +132,100 @@ TEST_CASE("base state: attitude + kinematics + correction are heap-free") {
   }
   CHECK(allocs == 0);
 }
+
+namespace {
+/// Joint rates at which every foot of the A1 rolls without slipping while the
+/// base moves at v_base (level, not rotating): the contact point of foot l,
+/// centre - r z, at rest, its velocity v_centre + r w x (-z) from central
+/// differences of the foot position and the foot link's rotation (not from
+/// the velocity kinematics the estimator uses).
+A1::JointVector rollingJointRates(const A1::ConfigVector& q, const Vec3& v_base) {
+  const A1& m = a1();
+  static Data<A1> d;
+  const double h = 1e-6;
+  auto contactVel = [&](const A1::JointVector& qd, int l) {
+    A1::ConfigVector qp = q, qm = q;
+    qp.head<3>() += h * v_base, qm.head<3>() -= h * v_base;
+    qp.tail<12>() += h * qd, qm.tail<12>() -= h * qd;
+    forwardKinematics(m, d, qp);
+    const Vec3 cp = d.foot_pos[l];
+    const Mat3 Rp = d.oMi[A1::footBody(l)].R;
+    forwardKinematics(m, d, qm);
+    const Vec3 vc = (cp - d.foot_pos[l]) / (2 * h);
+    const Mat3 W = (Rp - d.oMi[A1::footBody(l)].R) / (2 * h) * d.oMi[A1::footBody(l)].R.transpose();
+    const Vec3 w(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+    return Vec3(vc - m.foot_radius * w.cross(Vec3::UnitZ()));
+  };
+  A1::JointVector qd = A1::JointVector::Zero();
+  for (int l = 0; l < 4; ++l) {  // contactVel is linear in qd: one 3x3 solve per leg
+    const Vec3 f0 = contactVel(A1::JointVector::Zero(), l);
+    Mat3 A;
+    for (int j = 0; j < 3; ++j) {
+      A1::JointVector e = A1::JointVector::Zero();
+      e[3 * l + j] = 1.0;
+      A.col(j) = contactVel(e, l) - f0;
+    }
+    qd.segment<3>(3 * l) = A.lu().solve(-f0);
+  }
+  return qd;
+}
+
+/// Max horizontal velocity error of the estimator on rolling feet, the base
+/// speeding up from rest to 0.5 m/s in 0.1 s, then gliding for 0.2 s (after
+/// 0.15 s); and the largest foot-centre travel with r times its link's turn.
+struct Glide {
+  double vel_err = 0.0;
+  double moved = 0.0, rolled = 0.0;  ///< m, the foot with the largest travel
+};
+Glide rollingGlide(bool foot_rolling) {
+  BaseStateParams<4> p;
+  p.kf.ground_height = a1().foot_radius;
+  p.foot_rolling = foot_rolling;
+  Est est(a1(), p);
+  const double dt = 0.002;
+  A1::ConfigVector q = control::nominalConfiguration(a1(), 0.30, control::nominalPosture<A1>());
+  static Data<A1> d;
+  forwardKinematics(a1(), d, q);
+  std::array<Vec3, 4> c0;
+  std::array<Mat3, 4> R0;
+  for (int l = 0; l < 4; ++l) c0[l] = d.foot_pos[l], R0[l] = d.oMi[A1::footBody(l)].R;
+  est.attitudeFilter().reset(Quat::Identity(), Vec3::Zero());
+  est.reset(q[0], q[1]);
+  const std::array<bool, 4> stance{true, true, true, true};
+  Glide g;
+  auto speed = [](int k) { return 0.5 * std::min(1.0, k * 0.002 / 0.1); };
+  for (int k = 0; k < 150; ++k) {
+    const Vec3 vb(speed(k), 0.0, 0.0);
+    const A1::JointVector qd = rollingJointRates(q, vb);
+    const double ax = (speed(k + 1) - speed(k)) / dt;  // level: specific force (ax, 0, g)
+    est.attitude(Eigen::Vector4d(0, 0, 0, 1), true, Vec3::Zero(), Vec3(ax, 0, 9.81), dt);
+    est.kinematics(q.tail<12>(), qd, dt);
+    REQUIRE(est.correct(stance, dt));
+    if (k * dt >= 0.15) g.vel_err = std::max(g.vel_err, (est.v().head<2>() - vb.head<2>()).norm());
+    q.head<3>() += dt * vb;
+    q.tail<12>() += dt * qd;
+  }
+  forwardKinematics(a1(), d, q);
+  for (int l = 0; l < 4; ++l) {
+    const double moved = (d.foot_pos[l] - c0[l]).norm();
+    if (moved > g.moved)
+      g.moved = moved, g.rolled = a1().foot_radius * Eigen::AngleAxisd(d.oMi[A1::footBody(l)].R * R0[l].transpose()).angle();
+  }
+  return g;
+}
+}  // namespace
+
+TEST_CASE("base state: feet rolling on their spheres do not bias the velocity (foot_rolling)") {
+  const Glide roll = rollingGlide(true), point = rollingGlide(false);
+  MESSAGE("0.5 m/s on rolling feet: velocity error " << roll.vel_err << " m/s with rolling, " << point.vel_err
+          << " m/s as point feet; foot centres travelled " << roll.moved << " m, r x link turn " << roll.rolled
+          << " m");
+  // The construction: the centres travel r times the foot link's turn (the
+  // contact points roll along the ground), up to the Euler step.
+  CHECK(roll.moved > 0.005);
+  CHECK(std::abs(roll.moved - roll.rolled) < 0.05 * roll.moved);
+  // A point-foot filter reads the base slower by r w (w ~ 0.5 m/s / leg length).
+  CHECK(point.vel_err > 0.02);
+  CHECK(roll.vel_err < 0.2 * point.vel_err);
+  CHECK(roll.vel_err < 0.005);
+}

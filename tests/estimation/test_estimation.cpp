@@ -155,7 +155,7 @@ struct DenseReference {
       H.block<3, 3>(12 + 3 * l, 3) = Mat3::Identity();
       H(24 + l, 6 + 3 * l + 2) = 1.0;
       y.segment<3>(3 * l) = m.foot_rel_pos[l];
-      y.segment<3>(12 + 3 * l) = -m.foot_rel_vel[l];
+      y.segment<3>(12 + 3 * l) = m.foot_roll_vel[l] - m.foot_rel_vel[l];
       y[24 + l] = s.ground_height;
       r.segment<3>(3 * l).setConstant(m.contact[l] ? s.kin_pos_noise * s.kin_pos_noise : sw);
       r.segment<3>(12 + 3 * l).setConstant(m.contact[l] ? s.kin_vel_noise * s.kin_vel_noise : sw);
@@ -164,6 +164,8 @@ struct DenseReference {
     x = (A * x).eval();
     x.head<3>() += 0.5 * dt * dt * m.accel;
     x.segment<3>(3) += dt * m.accel;
+    for (int l = 0; l < 4; ++l)  // the rolling input moves a stance foot's centre
+      if (m.contact[l]) x.segment<3>(6 + 3 * l) += dt * m.foot_roll_vel[l];
     P = (A * P * A.transpose() + Q).eval();
     innov = y - H * x;
     Eigen::Matrix<double, ny, ny> S = H * P * H.transpose();
@@ -215,6 +217,7 @@ TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filt
       for (int l = 0; l < 4; ++l) {
         m.foot_rel_pos[l] = hips[l] + 0.01 * Vec3(n(rng), n(rng), n(rng));
         m.foot_rel_vel[l] = 0.3 * Vec3(n(rng), n(rng), n(rng));
+        m.foot_roll_vel[l] = 0.05 * Vec3(n(rng), n(rng), 0.0);
       }
       REQUIRE(est.update(m, dt));
       ref.update(m, dt, est.settings);

@@ -9,7 +9,8 @@
 //   2. kinematics():  leg odometry at the new attitude (foot positions and
 //                     rates relative to the base, world-aligned), and the
 //                     foot heights / speeds predicted from the last estimate
-//                     (inputs of the ContactEstimator).
+//                     (inputs of the ContactEstimator), and the rolling
+//                     velocity of each spherical foot (foot_rolling).
 //   3. correct():     KinematicInertialEstimator (linear KF, Cheetah 3 style)
 //                     with the world acceleration R (a - accel bias) + g and the
 //                     contact decision; swing feet carry no weight.
@@ -43,6 +44,7 @@ struct BaseStateParams {
   AttitudeFilterParams attitude;  ///< used when the IMU's quaternion is not (use_imu_quaternion, LowState::has_quaternion)
   bool use_imu_quaternion = true;  ///< take LowState's quaternion when it has one
   int calibration_ticks = 250;     ///< stationary samples averaged for the biases (0.5 s at 500 Hz)
+  bool foot_rolling = true;  ///< stance feet roll on their sphere (model.foot_radius) instead of resting at a point
 };
 
 /// What the last BaseStateEstimator steps reported (frames and units per field).
@@ -80,7 +82,7 @@ class BaseStateEstimator {
     kf_.settings = p.kf;
     q_ = neutralConfiguration(model);
     v_.setZero();
-    for (int l = 0; l < L; ++l) rel_pos_[l].setZero(), rel_vel_[l].setZero();
+    for (int l = 0; l < L; ++l) rel_pos_[l].setZero(), rel_vel_[l].setZero(), roll_vel_[l].setZero();
   }
 
   Params& params() { return params_; }  ///< settings; kf changes apply at the next correct()
@@ -161,6 +163,7 @@ class BaseStateEstimator {
     for (int l = 0; l < L; ++l) {
       rel_pos_[l] = data_.foot_pos[l];
       rel_vel_[l] = data_.foot_vel[l];
+      roll_vel_[l] = params_.foot_rolling ? footRollingVelocity(model_, data_, l) : Vec3::Zero();
       foot_height_[l] = p_pred.z() + rel_pos_[l].z() - params_.kf.ground_height;
       foot_speed_[l] = (v_pred + rel_vel_[l]).norm();
     }
@@ -190,6 +193,7 @@ class BaseStateEstimator {
     m_.accel = R * (accel_ - accel_bias_) + model_.gravity;
     m_.foot_rel_pos = rel_pos_;
     m_.foot_rel_vel = rel_vel_;
+    m_.foot_roll_vel = roll_vel_;
     m_.contact = contact;
     diag_.ok = kf_.update(m_, dt);
     q_.template head<3>() = kf_.position();
@@ -230,7 +234,7 @@ class BaseStateEstimator {
   TangentVector v_;
   Vec3 accel_ = Vec3(0, 0, 9.81);
   Vec3 accel_bias_ = Vec3::Zero();
-  std::array<Vec3, L> rel_pos_{}, rel_vel_{};
+  std::array<Vec3, L> rel_pos_{}, rel_vel_{}, roll_vel_{};
   std::array<double, L> foot_height_{}, foot_speed_{};
   BaseStateDiagnostics diag_;
   bool pending_reset_ = true;

@@ -7,12 +7,20 @@
 // filter is assumed upstream); the filter estimates base position, base
 // velocity and the foot positions, all in world:
 //   x = [p; v; f_1 .. f_L]                                   (6 + 3L)
-// Process: p' = p + v dt + a dt^2 / 2, v' = v + a dt, f' = f, with a the
-// world acceleration of the base from the accelerometer (gravity removed).
+// Process: p' = p + v dt + a dt^2 / 2, v' = v + a dt, f' = f + u_l dt, with a
+// the world acceleration of the base from the accelerometer (gravity
+// removed) and u_l the rolling velocity of a stance foot (below).
 // Measurements per leg (from leg kinematics, world-aligned, base-relative):
 //   f_l - p = r_l            relative foot position
-//   -v      = rdot_l         foot at rest:  0 = v + rdot_l
+//   u_l - v = rdot_l         foot contact at rest:  f_l' = u_l = v + rdot_l
 //   f_l.z   = ground height  (stance only)
+// Rolling. f_l is the centre of a spherical foot of radius r. A foot that
+// rolls without slipping has its contact point at rest and its centre
+// moving at u_l = r w x n (w the world angular velocity of the foot's link,
+// n the ground normal): a trotting A1 rolls at 2-3 rad/s, 0.04-0.06 m/s,
+// which a point-foot filter reads as the base being that much slower
+// (measured in simbody_demo, foot centre speed / link rate = 0.018 m,
+// correlation 0.996). u_l = 0 is the point-foot filter.
 // A swinging leg is given huge process and measurement noise, so its foot
 // state follows the kinematics and carries no weight on p and v; when it
 // lands its foot state is already where the kinematics put it.
@@ -59,10 +67,11 @@ class KinematicInertialEstimator {
   struct Measurement {
     Vec3 accel = Vec3::Zero();                 ///< base acceleration, world, gravity removed
     std::array<Vec3, Legs> foot_rel_pos{};     ///< f_l - p, world-aligned
-    std::array<Vec3, Legs> foot_rel_vel{};     ///< d/dt (f_l - p) with the foot at rest
+    std::array<Vec3, Legs> foot_rel_vel{};     ///< d/dt (f_l - p) from the joint rates (base linear velocity 0)
+    std::array<Vec3, Legs> foot_roll_vel{};    ///< u_l: world velocity of the foot centre rolling on a fixed contact (0 for point feet)
     std::array<bool, Legs> contact{};  ///< stance per leg: only stance feet correct p and v
     Measurement() {
-      for (int l = 0; l < Legs; ++l) foot_rel_pos[l].setZero(), foot_rel_vel[l].setZero();
+      for (int l = 0; l < Legs; ++l) foot_rel_pos[l].setZero(), foot_rel_vel[l].setZero(), foot_roll_vel[l].setZero();
     }
   };
 
@@ -84,19 +93,22 @@ class KinematicInertialEstimator {
   bool update(const Measurement& m, double dt) {
     if (!(dt > 0.0) || !m.accel.allFinite()) return ok_ = false;
     for (int l = 0; l < Legs; ++l)
-      if (!m.foot_rel_pos[l].allFinite() || !m.foot_rel_vel[l].allFinite()) return ok_ = false;
+      if (!m.foot_rel_pos[l].allFinite() || !m.foot_rel_vel[l].allFinite() || !m.foot_roll_vel[l].allFinite())
+        return ok_ = false;
     const StateVector x_prev = x_;
     const AxisMatrix Ph_prev = Ph_, Pz_prev = Pz_;
 
     // Predict x.  A has identity blocks and dt on p <- v.
     x_.template head<3>() += dt * x_.template segment<3>(3) + 0.5 * dt * dt * m.accel;
     x_.template segment<3>(3) += dt * m.accel;
+    for (int l = 0; l < Legs; ++l)  // a swing foot's state follows its kinematics anyway
+      if (m.contact[l]) x_.template segment<3>(6 + 3 * l) += dt * m.foot_roll_vel[l];
     // Per-leg residuals y - H x at the predicted state (innovation()).
     const double sw = settings.swing_noise * settings.swing_noise;
     for (int l = 0; l < Legs; ++l) {
       const auto f = x_.template segment<3>(6 + 3 * l);
       innov_.template segment<3>(3 * l) = m.foot_rel_pos[l] - (f - x_.template head<3>());
-      innov_.template segment<3>(3 * Legs + 3 * l) = -m.foot_rel_vel[l] - x_.template segment<3>(3);
+      innov_.template segment<3>(3 * Legs + 3 * l) = m.foot_roll_vel[l] - m.foot_rel_vel[l] - x_.template segment<3>(3);
       innov_[6 * Legs + l] = settings.ground_height - f.z();
     }
     // The legs' velocity rows all read v (H = [0 I 0 ..]): with independent
@@ -168,7 +180,7 @@ class KinematicInertialEstimator {
   Vec3 foot(int l) const { return x_.template segment<3>(6 + 3 * l); }  ///< m, estimated foot point of leg l, world
   const StateMatrix& covariance() const { return P_; }  ///< P of the last step (units of x squared)
   /// y - H x of the last correction per leg, before the velocities are merged:
-  /// [foot positions (3 per leg); -foot velocities - v (3 per leg); heights (1 per leg)].
+  /// [foot positions (3 per leg); rolling - foot velocities - v (3 per leg); heights (1 per leg)].
   const Eigen::Matrix<double, ny, 1>& innovation() const { return innov_; }
   bool ok() const { return ok_; }  ///< false: the last update() was rejected (non-finite input or a failed factorisation), state kept
 
@@ -274,6 +286,17 @@ void legOdometry(const ModelT& model, Data<ModelT>& data, typename ModelT::Confi
     rel_pos[l] = data.foot_pos[l];
     rel_vel[l] = data.foot_vel[l];
   }
+}
+
+/// u_l of the file comment: the world velocity of foot l's centre when its
+/// sphere (model.foot_radius) rolls without slipping on ground of normal +z,
+/// r w x n, with w the foot link's world angular velocity from
+/// forwardKinematics(q, v) in data.
+template <class ModelT>
+Vec3 footRollingVelocity(const ModelT& model, const Data<ModelT>& data, int l) {
+  const int b = ModelT::footBody(l);
+  const Vec3 w = data.oMi[b].R * data.v[b].w;
+  return model.foot_radius * Vec3(w.y(), -w.x(), 0.0);  // r w x (0, 0, 1)
 }
 
 }  // namespace quadctl
