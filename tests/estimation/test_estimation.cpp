@@ -204,6 +204,7 @@ TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filt
       est.settings.height_noise = 0.001;
       est.settings.ground_height = 0.02;
     }
+    est.settings.slip_gate = 0.0;  // the textbook filter has no slip gate (random innovations here)
     est.reset(Vec3(0, 0, 0.3), Vec3(0.1, 0, 0), hips);
     ref.reset(Vec3(0, 0, 0.3), Vec3(0.1, 0, 0), hips);
     Estimator::Measurement m;
@@ -245,4 +246,62 @@ TEST_CASE("the axis-split, velocity-merged update equals the dense textbook filt
   CHECK(d_P < 1e-4);
   CHECK(d_innov < 1e-7);
   CHECK(cross == 0.0);
+}
+
+namespace {
+/// Four stance feet under a base gliding at 0.5 m/s for 1 s; leg odometry
+/// with white noise (kin_vel_noise on the rates); foot 0 slides backwards at
+/// `slide` m/s from 0.2 s on. Returns the RMS velocity error after 0.3 s and
+/// the largest slipping() count.
+std::pair<double, int> glideWithSlidingFoot(double slip_gate, double slide, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const std::array<Vec3, 4> feet = {Vec3(0.18, 0.13, 0.0), Vec3(0.18, -0.13, 0.0), Vec3(-0.18, 0.13, 0.0),
+                                    Vec3(-0.18, -0.13, 0.0)};
+  static Estimator est;
+  est.settings = Estimator::Settings{};
+  est.settings.slip_gate = slip_gate;
+  const double dt = 0.002;
+  const Vec3 v(0.5, 0.0, 0.0);
+  Vec3 p(0, 0, 0.3);
+  std::array<Vec3, 4> f = feet, rel;
+  for (int l = 0; l < 4; ++l) rel[l] = f[l] - p;
+  est.reset(p, v, rel);
+  Estimator::Measurement m;
+  m.contact = {true, true, true, true};
+  double se = 0.0;
+  int ns = 0, slipping = 0;
+  for (int k = 0; k < 500; ++k) {
+    p += dt * v;
+    if (k * dt >= 0.2) f[0].x() -= dt * slide;
+    for (int l = 0; l < 4; ++l) {
+      const Vec3 fv = (l == 0 && k * dt >= 0.2) ? Vec3(-slide, 0, 0) : Vec3::Zero();
+      m.foot_rel_pos[l] = f[l] - p + 0.002 * Vec3(n(rng), n(rng), n(rng));
+      m.foot_rel_vel[l] = fv - v + est.settings.kin_vel_noise * Vec3(n(rng), n(rng), n(rng));
+    }
+    m.accel = est.settings.accel_noise * Vec3(n(rng), n(rng), n(rng));
+    REQUIRE(est.update(m, dt));
+    slipping = std::max(slipping, est.slipping());
+    if (k * dt >= 0.3) se += (est.velocity() - v).squaredNorm(), ++ns;
+  }
+  return {std::sqrt(se / ns), slipping};
+}
+}  // namespace
+
+TEST_CASE("slip gate: a sliding stance foot is down-weighted, feet at rest are not") {
+  // One of four stance feet slides at 0.4 m/s: the plain filter averages it
+  // in (a quarter of it, less the position rows' pull); the gate does not.
+  const auto [e_plain, s_plain] = glideWithSlidingFoot(0.0, 0.4, 1);
+  const auto [e_gate, s_gate] = glideWithSlidingFoot(2.0, 0.4, 1);
+  // No slide, noise only: the gate must cost (almost) nothing.
+  const auto [e_rest_plain, s_rest_plain] = glideWithSlidingFoot(0.0, 0.0, 2);
+  const auto [e_rest_gate, s_rest_gate] = glideWithSlidingFoot(2.0, 0.0, 2);
+  MESSAGE("one foot sliding at 0.4 m/s: velocity RMS error " << e_plain << " m/s plain, " << e_gate
+          << " m/s gated (2 sigma); at rest " << e_rest_plain << " / " << e_rest_gate << " m/s");
+  CHECK(e_plain > 0.05);
+  CHECK(e_gate < 0.4 * e_plain);  // Huber, not rejection: 0.036 against 0.101 when written
+  CHECK(s_gate >= 1);
+  CHECK(s_plain == 0);  // slip_gate 0: never counted
+  CHECK(e_rest_gate < 1.2 * e_rest_plain + 1e-3);
+  CHECK(e_rest_gate < 0.02);
 }

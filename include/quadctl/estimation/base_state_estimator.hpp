@@ -61,6 +61,7 @@ struct BaseStateDiagnostics {
   double velocity_innovation_rms = 0.0;  ///< m/s, stance feet
   double accel_trust = 0.0;         ///< attitude filter's accelerometer weight
   int contacts = 0;                 ///< feet the KF used as stance
+  int slipping = 0;  ///< of those, feet whose leg odometry the slip gate down-weighted
 };
 
 /// Floating-base state from the IMU (base frame), encoders and contacts: q and v
@@ -209,6 +210,7 @@ class BaseStateEstimator {
       if (contact[l]) s += kf_.innovation().template segment<3>(3 * L + 3 * l).squaredNorm(), ++n;
     diag_.velocity_innovation_rms = n ? std::sqrt(s / (3 * n)) : 0.0;
     diag_.contacts = n;
+    diag_.slipping = kf_.slipping();
     diag_.accel_bias = accel_bias_;
     diag_.accel_world = m_.accel;
     return diag_.ok;

@@ -21,6 +21,11 @@
 // which a point-foot filter reads as the base being that much slower
 // (measured in simbody_demo, foot centre speed / link rate = 0.018 m,
 // correlation 0.996). u_l = 0 is the point-foot filter.
+// Slip. A foot that slides breaks u_l - v = rdot_l. Settings::slip_gate
+// Huber-weights each stance foot's velocity row on its innovation: beyond
+// slip_gate sigma its variance (and its drift noise) grow with |e|, so the
+// filter leans on the other feet and the accelerometer (on a 0.5-friction
+// floor the A1's feet slide 0.1-0.3 m/s in a 1.8 rad/s turn).
 // A swinging leg is given huge process and measurement noise, so its foot
 // state follows the kinematics and carries no weight on p and v; when it
 // lands its foot state is already where the kinematics put it.
@@ -61,6 +66,11 @@ class KinematicInertialEstimator {
     double height_noise = 0.005;      ///< m, foot height in stance
     double swing_noise = 1e3;  ///< m (m/s), measurement noise of a swinging leg: no weight
     double ground_height = 0.0;  ///< m, world z of the foot points in stance
+    /// Slip gate, in standard deviations of the velocity innovation (0: off). A
+    /// stance foot whose leg-odometry velocity is further than this from the
+    /// prediction is taken to slide: its velocity variance and its drift are
+    /// scaled by |e| / (slip_gate sigma) (a Huber weight), so it pulls less.
+    double slip_gate = 2.0;
   };
 
   /// One tick's inputs: world acceleration and leg kinematics (world-aligned).
@@ -111,16 +121,26 @@ class KinematicInertialEstimator {
       innov_.template segment<3>(3 * Legs + 3 * l) = m.foot_roll_vel[l] - m.foot_rel_vel[l] - x_.template segment<3>(3);
       innov_[6 * Legs + l] = settings.ground_height - f.z();
     }
-    // The legs' velocity rows all read v (H = [0 I 0 ..]): with independent
-    // noise they are exactly one measurement, their information-weighted
-    // mean: 1/r_v = sum 1/r_l, e_v = r_v sum e_l / r_l.
     const double rp_st = settings.kin_pos_noise * settings.kin_pos_noise;
     const double rv_st = settings.kin_vel_noise * settings.kin_vel_noise;
     const double rh_st = settings.height_noise * settings.height_noise;
+    // Slip gate: sigma of a stance foot's velocity innovation, sqrt(P_vv + r_v)
+    // (P_vv before this tick's prediction: dt^2 q_a smaller, negligible).
+    const double sigma_v = std::sqrt(std::max(Ph_(1, 1), Pz_(1, 1)) + rv_st);
+    slipping_ = 0;
+    for (int l = 0; l < Legs; ++l) {
+      slip_[l] = 1.0;
+      const double e = innov_.template segment<3>(3 * Legs + 3 * l).norm();
+      if (m.contact[l] && settings.slip_gate > 0.0 && e > settings.slip_gate * sigma_v)
+        slip_[l] = e / (settings.slip_gate * sigma_v), ++slipping_;
+    }
+    // The legs' velocity rows all read v (H = [0 I 0 ..]): with independent
+    // noise they are exactly one measurement, their information-weighted
+    // mean: 1/r_v = sum 1/r_l, e_v = r_v sum e_l / r_l.
     double wv = 0.0;
     Vec3 ev = Vec3::Zero();
     for (int l = 0; l < Legs; ++l) {
-      const double w = 1.0 / (m.contact[l] ? rv_st : sw);
+      const double w = 1.0 / (m.contact[l] ? rv_st * slip_[l] : sw);
       wv += w;
       ev += w * innov_.template segment<3>(3 * Legs + 3 * l);
     }
@@ -182,6 +202,7 @@ class KinematicInertialEstimator {
   /// y - H x of the last correction per leg, before the velocities are merged:
   /// [foot positions (3 per leg); rolling - foot velocities - v (3 per leg); heights (1 per leg)].
   const Eigen::Matrix<double, ny, 1>& innovation() const { return innov_; }
+  int slipping() const { return slipping_; }  ///< stance feet the last update() took to slide (slip_gate)
   bool ok() const { return ok_; }  ///< false: the last update() was rejected (non-finite input or a failed factorisation), state kept
 
  private:
@@ -200,7 +221,7 @@ class KinematicInertialEstimator {
     P(0, 1) += 0.5 * dt * dt * dt * qa;
     P(1, 0) += 0.5 * dt * dt * dt * qa;
     for (int l = 0; l < Legs; ++l) {
-      const double s = m.contact[l] ? settings.foot_noise_stance : settings.foot_noise_swing;
+      const double s = m.contact[l] ? settings.foot_noise_stance * slip_[l] : settings.foot_noise_swing;
       P(2 + l, 2 + l) += dt * s * s;
     }
   }
@@ -269,7 +290,14 @@ class KinematicInertialEstimator {
   AxisMatrix Ph_;   // covariance of the x axis' states, equal to the y axis'
   AxisMatrix Pz_;   // covariance of the z axis' states
   Eigen::Matrix<double, ny, 1> innov_ = Eigen::Matrix<double, ny, 1>::Zero();
+  std::array<double, Legs> slip_ = filled(1.0);  // per leg: 1, or |e| / (slip_gate sigma) when sliding
+  int slipping_ = 0;
   bool ok_ = true;
+  static std::array<double, Legs> filled(double x) {
+    std::array<double, Legs> a{};
+    a.fill(x);
+    return a;
+  }
 };
 
 /// Leg odometry for the estimator: foot positions relative to the base and

@@ -23,7 +23,7 @@ class RunLog {
                           "v_fwd", "v_lat", "wx", "wy", "wz", "com_x", "com_y", "com_z", "com_vx", "com_vy", "com_vz",
                           "ori_err", "gait", "qp_failed", "safe_mode", "push_fx", "push_fy", "push_fz", "ctrl_time",
                           "ctrl_total_time", "fz_sum", "integ_steps", "integ_realizations", "safety_reason",
-                          "est_joint_damping", "est_joint_coulomb"})
+                          "est_joint_damping", "est_joint_coulomb", "est_vx", "est_vy", "est_vz"})
       col(n);
     for (int l = 0; l < L; ++l) {
       const std::string p = legName(l);

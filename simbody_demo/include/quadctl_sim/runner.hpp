@@ -362,6 +362,8 @@ RunResult runScenario(const ModelT& model, ControllerBase<ModelT>& ctrl, const S
       log.set("vx", vw.x());
       log.set("vy", vw.y());
       log.set("vz", vw.z());
+      for (int a = 0; a < 3; ++a)  // the state estimate's base velocity (NaN on ground truth)
+        log.set(a == 0 ? "est_vx" : a == 1 ? "est_vy" : "est_vz", s.has_est ? s.est_vel[a] : NAN);
       log.set("v_fwd", s.v_fwd);
       log.set("v_lat", s.v_lat);
       log.set("wx", w_body.x());
