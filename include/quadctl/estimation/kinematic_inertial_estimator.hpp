@@ -22,10 +22,11 @@
 // (measured in simbody_demo, foot centre speed / link rate = 0.018 m,
 // correlation 0.996). u_l = 0 is the point-foot filter.
 // Slip. A foot that slides breaks u_l - v = rdot_l. Settings::slip_gate
-// Huber-weights each stance foot's velocity row on its innovation: beyond
-// slip_gate sigma its variance (and its drift noise) grow with |e|, so the
-// filter leans on the other feet and the accelerometer (on a 0.5-friction
-// floor the A1's feet slide 0.1-0.3 m/s in a 1.8 rad/s turn).
+// Huber-weights a stance foot's velocity row on how far it is from the
+// stance foot that agrees best with the prediction: beyond slip_gate sigma
+// its variance (and its drift noise) grow with the distance, so the filter
+// leans on the other feet (on a 0.5-friction floor the A1's feet slide
+// 0.1-0.3 m/s in a 1.8 rad/s turn). Opt-in (slip_gate = 0 by default).
 // A swinging leg is given huge process and measurement noise, so its foot
 // state follows the kinematics and carries no weight on p and v; when it
 // lands its foot state is already where the kinematics put it.
@@ -66,11 +67,14 @@ class KinematicInertialEstimator {
     double height_noise = 0.005;      ///< m, foot height in stance
     double swing_noise = 1e3;  ///< m (m/s), measurement noise of a swinging leg: no weight
     double ground_height = 0.0;  ///< m, world z of the foot points in stance
-    /// Slip gate, in standard deviations of the velocity innovation (0: off). A
-    /// stance foot whose leg-odometry velocity is further than this from the
-    /// prediction is taken to slide: its velocity variance and its drift are
-    /// scaled by |e| / (slip_gate sigma) (a Huber weight), so it pulls less.
-    double slip_gate = 2.0;
+    /// Slip gate, in standard deviations of a difference of two feet's
+    /// velocities (0: off). A stance foot whose leg-odometry velocity is
+    /// further than this from the foot closest to the prediction is taken to
+    /// slide: its velocity variance and its drift are scaled by d / (slip_gate
+    /// sigma) (a Huber weight), so it pulls less. Off by default: at 2 it
+    /// helps the slippery-turn corner of docs/robustness.md but the A1 then
+    /// falls to a 20 N s kick it survives without (remedy 9 there).
+    double slip_gate = 0.0;
   };
 
   /// One tick's inputs: world acceleration and leg kinematics (world-aligned).
@@ -124,15 +128,26 @@ class KinematicInertialEstimator {
     const double rp_st = settings.kin_pos_noise * settings.kin_pos_noise;
     const double rv_st = settings.kin_vel_noise * settings.kin_vel_noise;
     const double rh_st = settings.height_noise * settings.height_noise;
-    // Slip gate: sigma of a stance foot's velocity innovation, sqrt(P_vv + r_v)
-    // (P_vv before this tick's prediction: dt^2 q_a smaller, negligible).
-    const double sigma_v = std::sqrt(std::max(Ph_(1, 1), Pz_(1, 1)) + rv_st);
+    // Slip gate, a consistency check between the stance feet: the foot whose
+    // leg odometry is closest to the prediction is the reference; another
+    // foot slides when it differs from it by more than slip_gate sigma, with
+    // sigma = sqrt(2 r_v) the noise of a difference of two feet. Not against
+    // the prediction alone: when the prediction is off (a kick, a bias)
+    // every foot disagrees with it and gating them all would keep it off.
     slipping_ = 0;
+    int best = -1;
     for (int l = 0; l < Legs; ++l) {
       slip_[l] = 1.0;
-      const double e = innov_.template segment<3>(3 * Legs + 3 * l).norm();
-      if (m.contact[l] && settings.slip_gate > 0.0 && e > settings.slip_gate * sigma_v)
-        slip_[l] = e / (settings.slip_gate * sigma_v), ++slipping_;
+      if (m.contact[l] && (best < 0 || innov_.template segment<3>(3 * Legs + 3 * l).squaredNorm() <
+                                           innov_.template segment<3>(3 * Legs + 3 * best).squaredNorm()))
+        best = l;
+    }
+    const double gate = settings.slip_gate * std::sqrt(2.0 * rv_st);
+    for (int l = 0; l < Legs; ++l) {
+      if (!m.contact[l] || l == best || !(settings.slip_gate > 0.0)) continue;
+      const double d =
+          (innov_.template segment<3>(3 * Legs + 3 * l) - innov_.template segment<3>(3 * Legs + 3 * best)).norm();
+      if (d > gate) slip_[l] = d / gate, ++slipping_;
     }
     // The legs' velocity rows all read v (H = [0 I 0 ..]): with independent
     // noise they are exactly one measurement, their information-weighted
@@ -290,7 +305,7 @@ class KinematicInertialEstimator {
   AxisMatrix Ph_;   // covariance of the x axis' states, equal to the y axis'
   AxisMatrix Pz_;   // covariance of the z axis' states
   Eigen::Matrix<double, ny, 1> innov_ = Eigen::Matrix<double, ny, 1>::Zero();
-  std::array<double, Legs> slip_ = filled(1.0);  // per leg: 1, or |e| / (slip_gate sigma) when sliding
+  std::array<double, Legs> slip_ = filled(1.0);  // per leg: 1, or d / (slip_gate sigma) when sliding
   int slipping_ = 0;
   bool ok_ = true;
   static std::array<double, Legs> filled(double x) {
