@@ -135,19 +135,20 @@ class KinematicInertialEstimator {
     // the prediction alone: when the prediction is off (a kick, a bias)
     // every foot disagrees with it and gating them all would keep it off.
     slipping_ = 0;
-    int best = -1;
-    for (int l = 0; l < Legs; ++l) {
-      slip_[l] = 1.0;
-      if (m.contact[l] && (best < 0 || innov_.template segment<3>(3 * Legs + 3 * l).squaredNorm() <
-                                           innov_.template segment<3>(3 * Legs + 3 * best).squaredNorm()))
-        best = l;
-    }
-    const double gate = settings.slip_gate * std::sqrt(2.0 * rv_st);
-    for (int l = 0; l < Legs; ++l) {
-      if (!m.contact[l] || l == best || !(settings.slip_gate > 0.0)) continue;
-      const double d =
-          (innov_.template segment<3>(3 * Legs + 3 * l) - innov_.template segment<3>(3 * Legs + 3 * best)).norm();
-      if (d > gate) slip_[l] = d / gate, ++slipping_;
+    slip_.fill(1.0);
+    if (settings.slip_gate > 0.0) {
+      int best = -1;
+      for (int l = 0; l < Legs; ++l)
+        if (m.contact[l] && (best < 0 || innov_.template segment<3>(3 * Legs + 3 * l).squaredNorm() <
+                                             innov_.template segment<3>(3 * Legs + 3 * best).squaredNorm()))
+          best = l;
+      const double gate = settings.slip_gate * std::sqrt(2.0 * rv_st);
+      for (int l = 0; l < Legs; ++l) {
+        if (!m.contact[l] || l == best) continue;
+        const double d =
+            (innov_.template segment<3>(3 * Legs + 3 * l) - innov_.template segment<3>(3 * Legs + 3 * best)).norm();
+        if (d > gate) slip_[l] = d / gate, ++slipping_;
+      }
     }
     // The legs' velocity rows all read v (H = [0 I 0 ..]): with independent
     // noise they are exactly one measurement, their information-weighted
@@ -305,14 +306,9 @@ class KinematicInertialEstimator {
   AxisMatrix Ph_;   // covariance of the x axis' states, equal to the y axis'
   AxisMatrix Pz_;   // covariance of the z axis' states
   Eigen::Matrix<double, ny, 1> innov_ = Eigen::Matrix<double, ny, 1>::Zero();
-  std::array<double, Legs> slip_ = filled(1.0);  // per leg: 1, or d / (slip_gate sigma) when sliding
+  std::array<double, Legs> slip_{};  // per leg: 1, or d / (slip_gate sigma) when sliding (set in update())
   int slipping_ = 0;
   bool ok_ = true;
-  static std::array<double, Legs> filled(double x) {
-    std::array<double, Legs> a{};
-    a.fill(x);
-    return a;
-  }
 };
 
 /// Leg odometry for the estimator: foot positions relative to the base and
