@@ -66,11 +66,12 @@ void usage() {
                "                   [--log-every N] [--hold-qdes] [--seed N] [--quiet]\n"
                "                   [--stiffness PA] [--dissipation S_PER_M] [--vt M_PER_S]\n"
                "                   [--preset {default,paper,table2,table1,weighted}] [--ctrl-mu MU] (quadctl controller)\n"
-               "                   [--sensors {realistic,ideal}] [--imu-attitude-filter] [--no-foot-force] [--contact-estimate] (pipeline controller: LowState from simulated sensors, estimator in the loop)\n"
+               "                   [--sensors {realistic,ideal}] [--imu-attitude-filter] [--no-foot-force] [--contact-estimate]\n"
+               "                   [--slip-gate SIGMA] [--guard-q-margin RAD] (pipeline controller: LowState from simulated sensors, estimator in the loop)\n"
                "                   [--plant {realistic,ideal,envelope-low,envelope-high}] [--damping NMS] [--coulomb NM]\n"
                "                   [--rotor-inertia KGM2] [--trunk-mass-scale F] [--leg-mass-scale F] [--payload KG]\n"
                "                   [--payload-x M] [--payload-y M] [--latency TICKS] [--plant-seed N] [--link-sigma F]\n"
-               "                   [--tau-scale F] [--kick {stand,trot,walk} {left,right,front,back} IMPULSE_NS]\n"
+               "                   [--tau-scale F] [--stop-stiffness NM_PER_RAD] [--stop-dissipation S_PER_RAD] [--kick {stand,trot,walk} {left,right,front,back} IMPULSE_NS]\n"
                "                   [--lenient-modes] [--set KEY=VALUE ...] (quadctl controller, see quadctl_controller.hpp)\n"
                "                   [--ctrl-damping NMS] [--ctrl-friction NM] [--ctrl-armature KGM2] (controller's actuator model)\n"
                "scenarios: twist, turn, gaits, push, stand, stiffness, standup, outage (and kick via --kick)\n"
@@ -104,6 +105,8 @@ struct SensorOptions {
   bool attitude_filter = false;
   bool foot_force = true;
   bool contact_estimate = false;
+  double slip_gate = -1.0;      // --slip-gate: the estimator's Settings::slip_gate (< 0: the default)
+  double guard_q_margin = -1.0;  // --guard-q-margin: GuardConfig::q_margin (< 0: the default)
 };
 SensorOptions g_sensors;
 
@@ -151,6 +154,8 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
       pcfg.calibrate_at_start = false;
       pcfg.startup.ramp_time = 0.05;
       pcfg.use_contact_estimate = g_sensors.contact_estimate;
+      if (g_sensors.slip_gate >= 0.0) pcfg.state.kf.slip_gate = g_sensors.slip_gate;
+      if (g_sensors.guard_q_margin >= 0.0) pcfg.guards.q_margin = g_sensors.guard_q_margin;
       RobotIoNoise noise;
       if (!sensorNoise(g_sensors, noise)) {
         std::fprintf(stderr, "unknown --sensors %s (realistic, ideal)\n", g_sensors.name.c_str());
@@ -158,6 +163,8 @@ std::unique_ptr<ControllerBase<A1>> makeController(const std::string& name, cons
       }
       label = "quadctl::control::Pipeline (sensors " + g_sensors.name + (g_sensors.attitude_filter ? ", attitude filter" : "") +
               (g_sensors.foot_force ? "" : ", no foot force") + (g_sensors.contact_estimate ? ", estimated contacts" : "") +
+              (g_sensors.slip_gate >= 0.0 ? ", slip gate " + std::to_string(g_sensors.slip_gate) : "") +
+              (g_sensors.guard_q_margin >= 0.0 ? ", guard q margin " + std::to_string(g_sensors.guard_q_margin) : "") +
               "; " + label.substr(label.find('(') + 1);
       return std::make_unique<PC>(model, cfg, pcfg, noise, 7, label + ")");
     }
@@ -199,6 +206,8 @@ int main(int argc, char** argv) {
     else if (a == "--imu-attitude-filter") g_sensors.attitude_filter = true;
     else if (a == "--no-foot-force") g_sensors.foot_force = false;
     else if (a == "--contact-estimate") g_sensors.contact_estimate = true;
+    else if (a == "--slip-gate") g_sensors.slip_gate = std::atof(next().c_str());
+    else if (a == "--guard-q-margin") g_sensors.guard_q_margin = std::atof(next().c_str());
     else if (a == "--preset") preset = next();
     else if (a == "--ctrl-mu") ctrl_mu = std::atof(next().c_str());
     else if (a == "--settle") opt.settle = std::atof(next().c_str());
@@ -212,7 +221,8 @@ int main(int argc, char** argv) {
     else if (a == "--plant") plant_name = next();
     else if (a == "--damping" || a == "--coulomb" || a == "--rotor-inertia" || a == "--trunk-mass-scale" ||
                a == "--leg-mass-scale" || a == "--payload" || a == "--payload-x" || a == "--payload-y" ||
-               a == "--latency" || a == "--plant-seed" || a == "--link-sigma" || a == "--tau-scale")
+               a == "--latency" || a == "--plant-seed" || a == "--link-sigma" || a == "--tau-scale" ||
+               a == "--stop-stiffness" || a == "--stop-dissipation")
       plant_overrides.emplace_back(a, next());
     else if (a == "--kick") {  // --kick MODE DIRECTION IMPULSE
       kick_mode = next();
@@ -289,6 +299,8 @@ int main(int argc, char** argv) {
       p.link_inertia_sigma = 2 * x;
       p.link_com_sigma = 0.06 * x;
     } else if (k == "--tau-scale") p.tau_scale = x;
+    else if (k == "--stop-stiffness") p.stop_stiffness = x;
+    else if (k == "--stop-dissipation") p.stop_dissipation = x;
     if (!std::isfinite(x) || x < 0.0 || (k == "--trunk-mass-scale" && x <= 0.0)) {
       std::fprintf(stderr, "%s: expected a finite value >= 0, got '%s'\n", k.c_str(), v.c_str());
       return 2;

@@ -313,6 +313,49 @@ TEST_CASE("geared rotor (addGearedRotor) on one pin joint: qdd = tau / (I_link +
   CHECK(std::abs(rotor.getOneU(s1, 0) - N * qd1) <= 1e-6 * N * qd1);
 }
 
+TEST_CASE("joint-limit stops (SimbodyRobotOptions::stop_stiffness): zero inside the range, -k x (1 + d qd) beyond it") {
+  // The plant's mechanical stops (plant.hpp). The stop's generalised force is
+  // recovered as M (udot_stops - udot_free) on the A1 without gravity and
+  // contact, so nothing else differs between the two systems.
+  const double k = 1000.0, d = 1.0;
+  SimbodyRobotOptions free_opt, stop_opt;
+  free_opt.gravity = stop_opt.gravity = false;
+  free_opt.contact = stop_opt.contact = false;
+  stop_opt.stop_stiffness = k;
+  stop_opt.stop_dissipation = d;
+  SimbodyRobot<A1> free_robot(a1(), free_opt), stop_robot(a1(), stop_opt);
+  struct Case {
+    int joint;
+    double excess, qd;  // beyond the limit (+: above q_max, -: below q_min; 0: inside), joint rate
+  };
+  for (const Case c : {Case{6, -0.05, -0.8}, Case{6, -0.05, 0.4}, Case{2, 0.03, 0.5}, Case{4, 0.02, -2.0}, Case{0, 0.0, 3.0}}) {
+    A1::ConfigVector q = quadctl::neutralConfiguration(a1());
+    for (int i = 0; i < 12; ++i) q[7 + i] = 0.5 * (a1().q_min[i] + a1().q_max[i]);
+    const double lim = c.excess > 0 ? a1().q_max[c.joint] : c.excess < 0 ? a1().q_min[c.joint] : q[7 + c.joint];
+    q[7 + c.joint] = lim + c.excess;
+    A1::TangentVector v = A1::TangentVector::Zero();
+    v[6 + c.joint] = c.qd;
+    SimTK::State sf = free_robot.system.getDefaultState(), ss = stop_robot.system.getDefaultState();
+    free_robot.setState(sf, q, v);
+    stop_robot.setState(ss, q, v);
+    free_robot.system.realize(sf, SimTK::Stage::Acceleration);
+    stop_robot.system.realize(ss, SimTK::Stage::Acceleration);
+    SimTK::Vector f;
+    stop_robot.matter.multiplyByM(ss, ss.getUDot() - sf.getUDot(), f);
+    // Simbody: x = q - limit, f = -k x (1 + d qd) above, -k x (1 - d qd) below, never pulling.
+    const double x = c.excess;
+    double expected = x > 0 ? std::min(0.0, -k * x * (1 + d * c.qd)) : x < 0 ? std::max(0.0, -k * x * (1 - d * c.qd)) : 0.0;
+    const int u = SimbodyRobot<A1>::simbodyU(6 + c.joint);
+    MESSAGE("joint " << c.joint << " excess " << c.excess << " qd " << c.qd << ": stop torque " << f[u] << " N m (expected "
+                     << expected << ")");
+    CHECK(std::abs(f[u] - expected) <= 1e-9 * k + 1e-9);
+    double other = 0.0;
+    for (int i = 0; i < f.size(); ++i)
+      if (i != u) other = std::max(other, std::abs(f[i]));
+    CHECK(other <= 1e-9);
+  }
+}
+
 TEST_CASE("standup and outage gates: each target fails when its metric misses it") {
   // The figures of a passing run (sim_standup_realistic / sim_outage_realistic),
   // then one metric at a time moved past its target.

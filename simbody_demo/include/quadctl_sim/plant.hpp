@@ -27,7 +27,12 @@
 //     motoring (tau qd > 0), a torque-speed line: full torque up to
 //     speed_knee, falling linearly to zero at speed_max;
 //   * command latency: the driver applies the command latched latency_ticks
-//     control periods earlier.
+//     control periods earlier;
+//   * joint-limit stops: a real leg hits a mechanical stop near its URDF
+//     limit; without one a kicked leg can swing far past it (a 20 N s kick
+//     drove the A1's rear abduction 0.12 rad past -0.80). Compliant stops
+//     at the model's q_min / q_max (Force::MobilityLinearStop: zero inside
+//     the range, -k x (1 + d qd) beyond it); off (k = 0) unless set.
 // Presets (plantPreset): ideal (today's plant: the controller's model,
 // damping 0.01 from the URDF), realistic (the default for the demo and the
 // scenario tests), and the envelope corners used by scripts/sweep.py.
@@ -72,6 +77,9 @@ struct PlantConfig {
   double speed_knee = 0.0;          ///< rad/s, full torque up to here (0: no torque-speed limit)
   double speed_max = 0.0;           ///< rad/s, zero torque (no-load speed)
   int latency_ticks = 0;            ///< control periods between a command and its application
+  // Joint-limit stops at the model's q_min / q_max (0: none).
+  double stop_stiffness = 0.0;      ///< N m/rad beyond the limit
+  double stop_dissipation = 0.0;    ///< s/rad, Hunt-Crossley-like factor (1 + d qd)
 
   /// reduction[] of joint i (joints numbered leg by leg, three per leg).
   double reductionOf(int joint) const { return reduction[static_cast<size_t>(joint) % reduction.size()]; }
@@ -165,6 +173,7 @@ inline void adaptToRobot(PlantConfig& p, const ActuatorFigures& a) {
   const double fs = a.speed_rating / ref.speed_rating;
   p.damping *= ft;
   p.coulomb *= ft;
+  p.stop_stiffness *= ft;
   p.rotor_inertia *= a.rotor_inertia / ref.rotor_inertia;
   p.gear_ratio = a.gear_ratio;
   p.reduction = a.reduction;

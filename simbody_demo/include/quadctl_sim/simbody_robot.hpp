@@ -12,6 +12,7 @@
 // onto z with the same rotation on both the inboard and outboard frames.
 #include <Simbody.h>
 #include <array>
+#include <cmath>
 #include <vector>
 #include "quadctl/model/configuration.hpp"
 
@@ -36,6 +37,9 @@ struct SimbodyRobotOptions {
   double gear_ratio = 9.1;
   /// Per leg joint: inertia times r^2, gear ratio times r (plant.hpp PlantConfig::reduction).
   std::array<double, 3> reduction{1.0, 1.0, 1.0};
+  /// Joint-limit stops at the model's finite q_min / q_max (plant.hpp; 0: none).
+  double stop_stiffness = 0.0;    ///< N m/rad
+  double stop_dissipation = 0.0;  ///< s/rad
 };
 
 /// A rotor geared to the pin `joint`: a pin in the joint's parent body at
@@ -96,6 +100,11 @@ class SimbodyRobot {
       rotor_inertia_[i] = opt.rotor_inertia * r * r;
     }
     if (opt.rotor_inertia > 0.0) addRotors(model);
+    if (opt.stop_stiffness > 0.0)
+      for (int i = 0; i < nj; ++i)
+        if (std::abs(model.q_min[i]) < 1e9 && std::abs(model.q_max[i]) < 1e9)
+          Force::MobilityLinearStop(forces, joints[i], MobilizerQIndex(0), opt.stop_stiffness, opt.stop_dissipation,
+                                    model.q_min[i], model.q_max[i]);
     if (opt.gravity) Force::UniformGravity(forces, matter, toVec3(model.gravity));
     if (opt.contact) {
       const auto& c = opt.contact_params;

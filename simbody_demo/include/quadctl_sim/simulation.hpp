@@ -141,6 +141,8 @@ class Simulation {
     ro.rotor_inertia = cfg.plant.rotor_inertia;
     ro.gear_ratio = cfg.plant.gear_ratio;
     ro.reduction = cfg.plant.reduction;
+    ro.stop_stiffness = cfg.plant.stop_stiffness;
+    ro.stop_dissipation = cfg.plant.stop_dissipation;
     robot_ = std::make_unique<SimbodyRobot<ModelT>>(plant_model_, ro);
     std::vector<SimTK::MobilizedBodyIndex> jidx;
     for (int i = 0; i < nj; ++i) jidx.push_back(robot_->joints[i].getMobilizedBodyIndex());
