@@ -32,7 +32,12 @@
 //     limit; without one a kicked leg can swing far past it (a 20 N s kick
 //     drove the A1's rear abduction 0.12 rad past -0.80). Compliant stops
 //     at the model's q_min / q_max (Force::MobilityLinearStop: zero inside
-//     the range, -k x (1 + d qd) beyond it); off (k = 0) unless set.
+//     the range, -k x (1 + d qd) beyond it): k = 1000 N m/rad, d = 1 s/rad
+//     in realistic and the envelope (a guess at a rubber bump stop: 0.05 rad
+//     in for 50 N m; not scaled to other robots), none in ideal. No joint of
+//     the turn / gaits / push runs of the sweeps comes within 0.37 rad of a
+//     limit, so they do not engage there (their metrics are bit-identical
+//     with and without); a kick's recovery can reach them.
 // Presets (plantPreset): ideal (today's plant: the controller's model,
 // damping 0.01 from the URDF), realistic (the default for the demo and the
 // scenario tests), and the envelope corners used by scripts/sweep.py.
@@ -113,8 +118,11 @@ inline bool plantPreset(const std::string& name, PlantConfig& p) {
   if (name == "ideal") return true;
   // Issue-9 figures: damping 1.5, Coulomb 0.25, rotor 0.01, trunk -15 %,
   // legs +5 %; plus small seeded link errors (3 mm CoM, 5 % mass, 10 %
-  // inertia), the A1's 21 rad/s no-load speed with full torque to 10 rad/s.
+  // inertia), the A1's 21 rad/s no-load speed with full torque to 10 rad/s,
+  // and joint-limit stops.
   if (name == "realistic" || name == "envelope-low" || name == "envelope-high") {
+    p.stop_stiffness = 1000.0;
+    p.stop_dissipation = 1.0;
     p.damping = 1.5;
     p.coulomb = 0.25;
     p.rotor_inertia = 0.01;
@@ -173,7 +181,6 @@ inline void adaptToRobot(PlantConfig& p, const ActuatorFigures& a) {
   const double fs = a.speed_rating / ref.speed_rating;
   p.damping *= ft;
   p.coulomb *= ft;
-  p.stop_stiffness *= ft;
   p.rotor_inertia *= a.rotor_inertia / ref.rotor_inertia;
   p.gear_ratio = a.gear_ratio;
   p.reduction = a.reduction;

@@ -143,6 +143,8 @@ void writeMetricsJson(const std::string& path, const Scenario& sc, const Control
   j.num("plant_gear_ratio", p.gear_ratio);
   j.num("plant_speed_knee_radps", p.speed_knee);
   j.num("plant_speed_max_radps", p.speed_max);
+  j.num("plant_stop_stiffness_Nm_per_rad", p.stop_stiffness);
+  j.num("plant_stop_dissipation_s_per_rad", p.stop_dissipation);
   j.numList("push_times_s", [&] {
     std::vector<double> v;
     for (const auto& q : sc.pushes) v.push_back(q.start);
