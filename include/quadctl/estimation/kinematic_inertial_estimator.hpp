@@ -26,7 +26,7 @@
 // stance foot that agrees best with the prediction: beyond slip_gate sigma
 // its variance (and its drift noise) grow with the distance, so the filter
 // leans on the other feet (on a 0.5-friction floor the A1's feet slide
-// 0.1-0.3 m/s in a 1.8 rad/s turn). Opt-in (slip_gate = 0 by default).
+// 0.1-0.3 m/s in a 1.8 rad/s turn). On by default (2 sigma); 0 turns it off.
 // A swinging leg is given huge process and measurement noise, so its foot
 // state follows the kinematics and carries no weight on p and v; when it
 // lands its foot state is already where the kinematics put it.
@@ -71,10 +71,10 @@ class KinematicInertialEstimator {
     /// velocities (0: off). A stance foot whose leg-odometry velocity is
     /// further than this from the foot closest to the prediction is taken to
     /// slide: its velocity variance and its drift are scaled by d / (slip_gate
-    /// sigma) (a Huber weight), so it pulls less. Off by default: at 2 it
-    /// helps the slippery-turn corner of docs/robustness.md but the A1 then
-    /// falls to a 20 N s kick it survives without (remedy 9 there).
-    double slip_gate = 0.0;
+    /// sigma) (a Huber weight), so it pulls less. 2 by default: it brings
+    /// the slippery-turn corner of docs/robustness.md within its target
+    /// (remedy 10 there) and costs no kick margin on a plant with joint stops.
+    double slip_gate = 2.0;
   };
 
   /// One tick's inputs: world acceleration and leg kinematics (world-aligned).
