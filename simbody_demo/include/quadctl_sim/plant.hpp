@@ -31,7 +31,7 @@
 //   * joint-limit stops: a real leg hits a mechanical stop near its URDF
 //     limit; without one a kicked leg can swing far past it (a 20 N s kick
 //     drove the A1's rear abduction 0.097 rad past -0.80, 0.12 with the
-//     estimator's slip gate on: the state guard's margin is 0.1). Compliant stops
+//     estimator's slip gate, now its default: the state guard's margin is 0.1). Compliant stops
 //     at the model's q_min / q_max (Force::MobilityLinearStop: zero inside
 //     the range, -k x (1 + d qd) beyond it): k = 1000 N m/rad, d = 1 s/rad
 //     in realistic and the envelope (a guess at a rubber bump stop: 0.05 rad
